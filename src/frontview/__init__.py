@@ -1,0 +1,55 @@
+"""frontview: teams of mobile pan cameras that keep good, frontal views of moving targets.
+
+Implements and extends Navarro-Serment, Dolan and Khosla, *Optimal Sensor
+Placement for Cooperative Distributed Vision*: the evaluation model (eqs. 1-5),
+optimal placement (eq. 4), and everything built on them.
+"""
+
+from __future__ import annotations
+
+__version__ = "0.1.0"
+
+from .errors import (
+    FrontviewError,
+    InputShapeError,
+    NonFiniteError,
+    PlanningError,
+    ScenarioError,
+)
+from .evaluation import (
+    ViewSpec,
+    e_dist,
+    e_facing,
+    evaluate,
+    evaluate_combined,
+    evaluate_combined_gradient,
+    evaluate_gradient,
+    fits_in_fov,
+)
+from .optics import field_of_view, focal_length_px, image_fraction, optimal_distance
+from .placement import Placement, PlacementBatch, optimal_position, optimal_positions
+
+__all__ = [
+    "FrontviewError",
+    "InputShapeError",
+    "NonFiniteError",
+    "Placement",
+    "PlacementBatch",
+    "PlanningError",
+    "ScenarioError",
+    "ViewSpec",
+    "__version__",
+    "e_dist",
+    "e_facing",
+    "evaluate",
+    "evaluate_combined",
+    "evaluate_combined_gradient",
+    "evaluate_gradient",
+    "field_of_view",
+    "fits_in_fov",
+    "focal_length_px",
+    "image_fraction",
+    "optimal_distance",
+    "optimal_position",
+    "optimal_positions",
+]

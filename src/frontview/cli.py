@@ -1,0 +1,56 @@
+"""The ``frontview`` command line: a thin dispatcher.
+
+Each sub-command lives in :mod:`frontview.commands` as a module with
+``add_parser(subparsers)`` and ``run(args) -> int``; this file only wires them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+from . import __version__
+from .errors import FrontviewError
+
+__all__ = ["main"]
+
+COMMANDS = ("field", "plan", "run", "scenarios", "demo", "bench")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser with every available sub-command."""
+    parser = argparse.ArgumentParser(
+        prog="frontview",
+        description="Plan, simulate and compare teams of mobile cameras that keep frontal views.",
+    )
+    parser.add_argument("--version", action="version", version=f"frontview {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name in COMMANDS:
+        try:
+            module = importlib.import_module(f".commands.{name}", __package__)
+        except ModuleNotFoundError as exc:
+            if exc.name == f"{__package__}.commands.{name}":
+                continue  # a command not written yet
+            raise
+        module.add_parser(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the CLI; returns the process exit code (0 ok, 2 bad input)."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help()
+        return 2
+    try:
+        return int(args.func(args))
+    except (FrontviewError, ValueError, FileNotFoundError) as exc:
+        print(f"frontview {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""Sub-commands of the ``frontview`` CLI, one module each (see :mod:`frontview.cli`)."""
