@@ -38,6 +38,8 @@ def write_text(path: str | os.PathLike[str], text: str) -> None:
         tmp.write_text(text, encoding="utf-8")
 
 
-def write_json(path: str | os.PathLike[str], data: Any, *, default: Callable[[Any], Any] | None = None) -> None:
+def write_json(
+    path: str | os.PathLike[str], data: Any, *, default: Callable[[Any], Any] | None = None
+) -> None:
     """Write ``data`` as indented JSON to ``path`` atomically."""
     write_text(path, json.dumps(data, indent=2, default=default) + "\n")

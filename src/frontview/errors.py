@@ -11,8 +11,8 @@ __all__ = [
     "FrontviewError",
     "InputShapeError",
     "NonFiniteError",
-    "ScenarioError",
     "PlanningError",
+    "ScenarioError",
 ]
 
 

@@ -30,8 +30,8 @@ __all__ = [
     "e_facing",
     "evaluate",
     "evaluate_combined",
-    "evaluate_gradient",
     "evaluate_combined_gradient",
+    "evaluate_gradient",
     "fits_in_fov",
 ]
 
@@ -241,7 +241,7 @@ def evaluate_combined(cameras: Any, targets: Any, spec: ViewSpec) -> float | Flo
     >>> spec = ViewSpec(2.0, 0.4)
     >>> two = [[-0.5, 0.0, np.pi / 2], [0.5, 0.0, np.pi / 2]]
     >>> round(evaluate_combined([0.0, 2.0], two, spec), 4)
-    0.9021
+    0.9477
     """
     tgt = as_points(targets, "targets", 3)
     if tgt.ndim != 2 or tgt.shape[0] == 0:

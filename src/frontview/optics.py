@@ -14,7 +14,7 @@ import math
 
 from ._validate import positive
 
-__all__ = ["optimal_distance", "field_of_view", "image_fraction", "focal_length_px"]
+__all__ = ["field_of_view", "focal_length_px", "image_fraction", "optimal_distance"]
 
 
 def optimal_distance(

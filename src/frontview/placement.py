@@ -25,18 +25,19 @@ from .errors import InputShapeError
 from .evaluation import ViewSpec, evaluate, evaluate_combined, fits_in_fov
 
 __all__ = [
+    "UNIQUE_RTOL",
     "Placement",
     "PlacementBatch",
+    "grid_search_position",
     "optimal_position",
     "optimal_positions",
-    "UNIQUE_RTOL",
 ]
 
 UNIQUE_RTOL = 0.05
 """Default ``unique_rtol``: a second local maximum scoring at least
 ``(1 - 0.05) * best`` makes a placement ambiguous (paper, Section IV.B step 2)."""
 
-_LOG_FLOOR = 1e-300  # keeps log(E_facing) finite directly behind a target
+_LOG_FLOOR = 1e-150  # keeps log(E_facing) and 1/oc^2 finite directly behind a target
 _MAX_ITER = 60
 
 
@@ -179,8 +180,10 @@ def _log_objective(
     ir2oc = 1.0 / (r * r * oc)
     ioc2 = 1.0 / (oc * oc)
     c3 = 3.0 * c
-    hxx = -(uxx + q * (1.0 - uxx)) * inv_s2 + (c3 * uxx - 2.0 * fx * ux - c) * ir2oc - gcx * gcx * ioc2
-    hyy = -(uyy + q * (1.0 - uyy)) * inv_s2 + (c3 * uyy - 2.0 * fy * uy - c) * ir2oc - gcy * gcy * ioc2
+    hxx = -(uxx + q * (1.0 - uxx)) * inv_s2 + (c3 * uxx - 2.0 * fx * ux - c) * ir2oc
+    hxx -= gcx * gcx * ioc2
+    hyy = -(uyy + q * (1.0 - uyy)) * inv_s2 + (c3 * uyy - 2.0 * fy * uy - c) * ir2oc
+    hyy -= gcy * gcy * ioc2
     hxy = -uxy * (1.0 - q) * inv_s2 + (c3 * uxy - fx * uy - fy * ux) * ir2oc - gcx * gcy * ioc2
     parts = (val, gx, gy, hxx, hxy, hyy)
     if m is None:
@@ -194,18 +197,31 @@ def _newton_ascent(
     """Trust-region Newton ascent of all seeds at once.
 
     Returns points (B, S, 2), log values, Hessian components, converged flags,
-    iterations and evaluations.
+    iterations and evaluations. Seeds whose step turns non-finite (a degenerate
+    spot such as two coincident targets) stop where they are.
     """
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        return _newton_loop(p, tgt, mask, spec, xtol)
+
+
+def _newton_loop(
+    p: FloatArray, tgt: FloatArray, mask: np.ndarray, spec: ViewSpec, xtol: float
+) -> tuple[FloatArray, FloatArray, tuple[FloatArray, ...], np.ndarray, int, int]:
     fdir = _facing_dirs(tgt, spec)
     m = None if mask.all() else mask[:, None, :].astype(float)
+    # a seed exactly on a target has no direction to it: nudge it in front of that target
+    gap = np.linalg.norm(p[:, :, None, :] - tgt[:, None, :, :2], axis=-1)  # (B, S, K)
+    hit = (gap < 1e-9 * spec.d_opt) & mask[:, None, :]
+    nudge = (hit[..., None] * fdir[:, None]).sum(axis=2) * (1e-3 * spec.d_opt)
+    p = p + nudge
     px, py = p[..., 0].copy(), p[..., 1].copy()
     val, gx, gy, hxx, hxy, hyy = _log_objective(px, py, tgt, fdir, m, spec)
     radius = np.full(px.shape, spec.sigma)
     done = np.zeros(px.shape, dtype=bool)
     n_eval = px.size
     floor_shift = 1e-6 / spec.sigma**2
-    it = 0
-    for it in range(1, _MAX_ITER + 1):
+    iterations = 0
+    for iterations in range(1, _MAX_ITER + 1):  # noqa: B007 (reported after the loop)
         # shift the Hessian until it is negative definite: always an ascent direction
         lam_max = 0.5 * (hxx + hyy) + np.sqrt(0.25 * (hxx - hyy) ** 2 + hxy * hxy)
         shift = np.maximum(lam_max + floor_shift, 0.0)
@@ -214,6 +230,10 @@ def _newton_ascent(
         sx = (hxy * gy - d * gx) / det
         sy = (hxy * gx - a * gy) / det
         length = np.sqrt(sx * sx + sy * sy)
+        # a degenerate seed (on a target, or a flat plateau) stops where it is
+        bad = ~np.isfinite(length)
+        done |= bad
+        sx, sy, length = np.where(bad, 0.0, sx), np.where(bad, 0.0, sy), np.where(bad, 0.0, length)
         # converged: a full Newton step this short, or a gain below rounding of log E
         gain = 0.5 * (gx * sx + gy * sy)
         done |= (length <= xtol) | (gain <= 1e-15 * (1.0 + np.abs(val)))
@@ -223,7 +243,7 @@ def _newton_ascent(
         tx, ty = px + scale * sx, py + scale * sy
         trial = _log_objective(tx, ty, tgt, fdir, m, spec)
         n_eval += int((~done).sum())
-        better = (trial[0] >= val) & ~done
+        better = (trial[0] >= val) & ~done & np.isfinite(trial[0])
         px, py = np.where(better, tx, px), np.where(better, ty, py)
         val, gx, gy, hxx, hxy, hyy = (
             np.where(better, new, old)
@@ -231,7 +251,7 @@ def _newton_ascent(
         )
         radius = np.where(better, np.minimum(2.0 * radius, 4.0 * spec.d_opt), 0.25 * radius)
         done |= radius <= xtol
-    return np.stack([px, py], axis=-1), val, (hxx, hxy, hyy), done, it, n_eval
+    return np.stack([px, py], axis=-1), val, (hxx, hxy, hyy), done, iterations, n_eval
 
 
 def _as_groups(targets: Any, mask: Any) -> tuple[FloatArray, np.ndarray]:
@@ -258,14 +278,14 @@ def _solve(
     seeds, valid = _seeds(tgt, mask, spec)
     p, _, (hxx, hxy, hyy), done, nit, nfev = _newton_ascent(seeds, tgt, mask, spec, xtol=xtol)
     b, s, _ = p.shape
-    # true scores with the fov / max_range cut-offs (padding targets repeat a real one)
-    filled = np.where(mask[..., None], tgt, tgt[np.arange(b), mask.argmax(axis=1)][:, None])
-    e = np.asarray(evaluate(p[:, :, None, :], filled[:, None], spec))  # (B, S, K)
-    score = e.prod(-1)
+    # true scores, with the fov / max_range cut-offs; padding targets count as factor 1
+    e = np.asarray(evaluate(p[:, :, None, :], tgt[:, None], spec))  # (B, S, K)
+    score = np.where(mask[:, None, :], e, 1.0).prod(-1)
     if spec.fov is not None:
-        ok = np.stack([np.asarray(fits_in_fov(p[i], filled[i], spec.fov)) for i in range(b)])
+        ok = np.stack([np.asarray(fits_in_fov(p[i], tgt[i][mask[i]], spec.fov)) for i in range(b)])
         score = np.where(ok, score, 0.0)
-    lam_max = 0.5 * (hxx + hyy) + np.sqrt(0.25 * (hxx - hyy) ** 2 + hxy * hxy)
+    with np.errstate(over="ignore", invalid="ignore"):
+        lam_max = 0.5 * (hxx + hyy) + np.sqrt(0.25 * (hxx - hyy) ** 2 + hxy * hxy)
     on_target = (
         np.linalg.norm(p[:, :, None, :] - tgt[:, None, :, :2], axis=-1) < 1e-6 * spec.d_opt
     ) & mask[:, None, :]
@@ -333,9 +353,9 @@ def optimal_positions(
     >>> spec = ViewSpec(2.0, 0.4)
     >>> groups = [[[0, 0, np.pi / 2], [1, 0, np.pi / 2]], [[5, 5, 0.0], [0, 0, 0]]]
     >>> batch = optimal_positions(groups, spec, mask=[[True, True], [True, False]])
-    >>> batch.positions.round(6)
-    array([[0.5     , 1.944026],
-           [7.      , 5.      ]])
+    >>> batch.positions.round(5)
+    array([[0.5    , 1.93919],
+           [7.     , 5.     ]])
     """
     if not 0 <= unique_rtol < 1:
         raise ValueError(f"unique_rtol must be in [0, 1), got {unique_rtol!r}")
@@ -352,15 +372,61 @@ def optimal_positions(
     )
 
 
-def _grid_fallback(tgt: FloatArray, spec: ViewSpec, n: int = 201) -> tuple[FloatArray, float]:
-    """Best point of an n x n grid over the targets' reach (for fov / range cut-offs)."""
+def grid_search_position(
+    targets: Any, spec: ViewSpec, *, spacing: float | None = None, refine: bool = True
+) -> tuple[FloatArray, float, int]:
+    """Brute-force reference for eqs. (4)-(5): a dense grid, then a local refinement.
+
+    The grid covers the targets' bounding box grown by ``spec.reach`` (outside
+    it every factor is below 1.2e-4). The refinement is Nelder-Mead
+    (``scipy.optimize.minimize``) from the best grid point, independent of the
+    Newton method of :func:`optimal_position`; it is what tests and benchmarks
+    compare against.
+
+    Parameters
+    ----------
+    targets : array_like, shape (K, 3)
+    spec : ViewSpec
+    spacing : float, optional
+        Grid spacing; default ``spec.sigma / 40``.
+    refine : bool, optional
+        Polish the best grid point locally (default True).
+
+    Returns
+    -------
+    position : ndarray, shape (2,)
+    score : float
+    n_points : int
+        Grid points evaluated.
+
+    Examples
+    --------
+    >>> pos, score, n = grid_search_position([[0, 0, 0.0], [1, 0, 0.0]], ViewSpec(2.0, 0.4))
+    >>> ours = optimal_position([[0, 0, 0.0], [1, 0, 0.0]], ViewSpec(2.0, 0.4))
+    >>> bool(abs(score - ours.score) < 1e-9)
+    True
+    """
+    from scipy.optimize import minimize
+
+    tgt = as_points(targets, "targets", 3).reshape(-1, 3)
+    step = spec.sigma / 40.0 if spacing is None else spacing
     lo = tgt[:, :2].min(axis=0) - spec.reach
     hi = tgt[:, :2].max(axis=0) + spec.reach
-    xs, ys = np.linspace(lo[0], hi[0], n), np.linspace(lo[1], hi[1], n)
+    xs = np.arange(lo[0], hi[0] + step, step)
+    ys = np.arange(lo[1], hi[1] + step, step)
     grid = np.stack(np.meshgrid(xs, ys), axis=-1)
     values = np.asarray(evaluate_combined(grid, tgt, spec))
     idx = np.unravel_index(int(np.argmax(values)), values.shape)
-    return grid[idx], float(values[idx])
+    best, score = grid[idx], float(values[idx])
+    if refine and score > 0:
+        res = minimize(
+            lambda p: -float(evaluate_combined(p, tgt, spec)), best, method="Nelder-Mead",
+            options={"xatol": 1e-12, "fatol": 1e-16, "initial_simplex": best + step * np.array(
+                [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]), "maxiter": 4000},
+        )
+        if -res.fun >= score:
+            best, score = np.asarray(res.x), float(-res.fun)
+    return best, score, int(values.size)
 
 
 def optimal_position(
@@ -420,7 +486,7 @@ def optimal_position(
     position, score = out["positions"][0], float(out["scores"][0])
     method = "newton"
     if score <= 0.0 and (spec.fov is not None or spec.max_range is not None):
-        position, score = _grid_fallback(tgt, spec)
+        position, score, _ = grid_search_position(tgt, spec, spacing=spec.sigma / 10)
         method = "newton+grid"
     return Placement(
         position=position,

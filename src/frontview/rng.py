@@ -14,7 +14,7 @@ def make_rng(seed: Seed = None) -> np.random.Generator:
 
     Examples
     --------
-    >>> make_rng(3).integers(100) == make_rng(3).integers(100)
+    >>> int(make_rng(3).integers(100)) == int(make_rng(3).integers(100))
     True
     """
     if isinstance(seed, bool):

@@ -1,0 +1,1 @@
+"""Plotting: functions take ``ax=None``, return artists, never call ``plt.show()``."""

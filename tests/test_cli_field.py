@@ -1,0 +1,71 @@
+"""Tests of ``frontview field``, ``frontview demo`` and the CLI shell."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from frontview.cli import _glue_negative_values, main
+
+
+def test_field_prints_optimum_and_writes_png(tmp_path, capsys):
+    out = tmp_path / "field.png"
+    code = main(["field", "--d-opt", "2", "--sigma", "0.4", "--target", "0,0,90",
+                 "--out", str(out), "--json", "--resolution", "41"])
+    assert code == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["position"] == pytest.approx([0.0, 2.0], abs=1e-12)
+    assert result["score"] == pytest.approx(1.0)
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_field_negative_coordinates_and_text_output(capsys):
+    code = main(["field", "--d-opt", "2", "--sigma", "0.4",
+                 "--target", "-1,0,90", "--target", "1,0,90"])
+    assert code == 0
+    text = capsys.readouterr().out
+    assert "score: 0.871329" in text  # Fig. 3 reconstruction
+
+
+def test_field_bad_input_exits_2(capsys):
+    assert main(["field", "--d-opt", "-2", "--sigma", "0.4", "--target", "0,0,0"]) == 2
+    assert "ViewSpec.d_opt must be > 0, got -2.0" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as info:
+        main(["field", "--d-opt", "2", "--sigma", "0.4", "--target", "0,0"])
+    assert info.value.code == 2
+    assert "expected X,Y,DEG" in capsys.readouterr().err
+
+
+def test_failed_run_keeps_previous_output(tmp_path):
+    out = tmp_path / "field.png"
+    out.write_bytes(b"previous")
+    code = main(["field", "--d-opt", "2", "--sigma", "0.4", "--target", "0,0,0",
+                 "--out", str(out), "--resolution", "1"])
+    assert code == 2
+    assert out.read_bytes() == b"previous"
+
+
+def test_demo_writes_fig2_and_fig3(tmp_path, capsys):
+    assert main(["demo", "--out", str(tmp_path), "--figures-only"]) == 0
+    assert (tmp_path / "fig2.png").stat().st_size > 1000
+    assert (tmp_path / "fig3.png").stat().st_size > 1000
+    assert "score 0.8713" in capsys.readouterr().out
+
+
+def test_no_command_prints_help(capsys):
+    assert main([]) == 2
+    assert "COMMAND" in capsys.readouterr().out
+
+
+def test_glue_negative_values():
+    assert _glue_negative_values(["--target", "-1,0,90", "-h"]) == ["--target=-1,0,90", "-h"]
+    assert _glue_negative_values(["--x=1", "-2"]) == ["--x=1", "-2"]
+
+
+def test_python_dash_m_entry_point():
+    proc = subprocess.run([sys.executable, "-m", "frontview", "--version"],
+                          capture_output=True, text=True, check=True)
+    assert proc.stdout.startswith("frontview ")
