@@ -14,6 +14,7 @@ set of array operations.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 from typing import Any
@@ -22,7 +23,7 @@ import numpy as np
 
 from ._validate import FloatArray, as_points
 from .errors import InputShapeError
-from .evaluation import ViewSpec, evaluate, evaluate_combined, fits_in_fov
+from .evaluation import ViewSpec, _evaluate_pairs, evaluate_combined, fits_in_fov
 
 __all__ = [
     "UNIQUE_RTOL",
@@ -119,139 +120,153 @@ class PlacementBatch:
         return f"PlacementBatch(n={len(self)}, mean_score={float(np.mean(self.scores)):.4g})"
 
 
-def _facing_dirs(tgt: FloatArray, spec: ViewSpec) -> FloatArray:
-    psi = tgt[..., 2] + spec.facing_offset
-    return np.stack([np.cos(psi), np.sin(psi)], axis=-1)
+@functools.lru_cache(maxsize=64)
+def _pairs(k: int) -> tuple[np.ndarray, np.ndarray]:
+    i, j = np.triu_indices(k, 1)
+    return i, j
 
 
-def _seeds(tgt: FloatArray, mask: np.ndarray, spec: ViewSpec) -> tuple[FloatArray, np.ndarray]:
-    """Seed points (B, S, 2) and their validity (B, S)."""
+def _complex_targets(tgt: FloatArray, spec: ViewSpec) -> tuple[np.ndarray, np.ndarray]:
+    """Target positions and desired viewing directions as complex numbers, (B, K) each."""
+    return tgt[..., 0] + 1j * tgt[..., 1], np.exp(1j * (tgt[..., 2] + spec.facing_offset))
+
+
+def _seeds(
+    tz: np.ndarray, f: np.ndarray, mask: np.ndarray, spec: ViewSpec
+) -> tuple[np.ndarray, np.ndarray]:
+    """Seed points (B, S) complex and their validity (B, S).
+
+    Each target's own optimum, their centroid, and both intersections of every
+    pair of ``d_opt`` rings (the chord midpoint when the rings do not meet).
+    """
     b, k = mask.shape
-    pos = tgt[..., :2]
-    own = pos + spec.d_opt * _facing_dirs(tgt, spec)  # (B, K, 2)
-    w = mask[..., None].astype(float)
-    centroid = (own * w).sum(axis=1) / np.maximum(w.sum(axis=1), 1.0)  # (B, 2)
-    seeds = [own, centroid[:, None, :]]
+    own = tz + spec.d_opt * f  # (B, K)
+    centroid = (own * mask).sum(axis=1) / np.maximum(mask.sum(axis=1), 1)
+    seeds = [own, centroid[:, None]]
     valid = [mask, np.ones((b, 1), dtype=bool)]
     if k > 1:
-        i, j = np.triu_indices(k, 1)
-        pi, pj = pos[:, i], pos[:, j]  # (B, P, 2)
-        delta = pj - pi
-        dist = np.hypot(delta[..., 0], delta[..., 1])
-        safe = np.maximum(dist, 1e-12)
-        # ring intersection: a along the chord, h across it (h = 0: touching or apart)
-        a = np.clip(dist / 2.0, 0.0, None)
-        h = np.sqrt(np.clip(spec.d_opt**2 - a**2, 0.0, None))
-        unit = delta / safe[..., None]
-        normal = np.stack([-unit[..., 1], unit[..., 0]], axis=-1)
-        mid = pi + a[..., None] * unit
+        i, j = _pairs(k)
+        zi = tz[:, i]
+        delta = tz[:, j] - zi
+        half = 0.5 * np.abs(delta)
+        unit = delta / np.maximum(2.0 * half, 1e-12)
+        mid = zi + half * unit
+        across = 1j * np.sqrt(np.maximum(spec.d_opt**2 - half * half, 0.0)) * unit
         pair_ok = mask[:, i] & mask[:, j]
-        for sign in (1.0, -1.0):
-            seeds.append(mid + sign * h[..., None] * normal)
-            valid.append(pair_ok)
-    return np.concatenate(seeds, axis=1), np.concatenate(valid, axis=1)
+        seeds += [mid + across, mid - across]
+        valid += [pair_ok, pair_ok]
+    points, ok = np.concatenate(seeds, axis=1), np.concatenate(valid, axis=1)
+    # seeds of padding targets become copies of the centroid: same path, merged at the end
+    return np.where(ok, points, centroid[:, None]), ok
 
 
 def _log_objective(
-    px: FloatArray, py: FloatArray, tgt: FloatArray, fdir: FloatArray, m: FloatArray | None,
-    spec: ViewSpec,
-) -> tuple[FloatArray, ...]:
-    """``log prod_k E_k`` at seeds (B, S), its gradient and Hessian, component-wise.
+    z: np.ndarray, tz: np.ndarray, f: np.ndarray, m: FloatArray | None, spec: ViewSpec
+) -> tuple[FloatArray, np.ndarray, FloatArray, np.ndarray]:
+    """``log prod_k E_k`` at seeds ``z`` (B, S), with gradient and Hessian, in complex form.
 
-    Returns ``val, gx, gy, hxx, hxy, hyy``, each (B, S). Written out per
-    component because the arrays are small and numpy's per-call cost dominates.
+    Points and vectors are complex numbers ``x + iy`` (targets ``tz``, facing
+    directions ``f``, both (B, K)). A symmetric 2 x 2 matrix is stored as its half
+    trace ``t`` and ``w = (h_xx - h_yy) / 2 + i h_xy``, so that ``H v = t v + w conj(v)``
+    and its eigenvalues are ``t +- |w|``. This halves the number of numpy calls,
+    which dominate at these array sizes.
+
+    Returns ``val`` (B, S), gradient ``g`` (B, S) complex, ``t`` (B, S), ``w`` (B, S) complex.
     """
-    dx = px[:, :, None] - tgt[:, None, :, 0]  # (B, S, K)
-    dy = py[:, :, None] - tgt[:, None, :, 1]
-    r = np.maximum(np.sqrt(dx * dx + dy * dy), 1e-12)
-    ux, uy = dx / r, dy / r
-    fx, fy = fdir[:, None, :, 0], fdir[:, None, :, 1]
-    c = ux * fx + uy * fy
-    oc = np.maximum(1.0 + c, _LOG_FLOOR)
-    inv_s2 = 1.0 / spec.sigma**2
-    z = (r - spec.d_opt) / spec.sigma
-    val = np.log(0.5 * oc) - 0.5 * z * z
-    gcx, gcy = (fx - c * ux) / r, (fy - c * uy) / r  # grad of c
-    kd = -z / spec.sigma
-    gx = kd * ux + gcx / oc
-    gy = kd * uy + gcy / oc
-    q = 1.0 - spec.d_opt / r  # (r - d_opt) / r
-    uxx, uxy, uyy = ux * ux, ux * uy, uy * uy
-    ir2oc = 1.0 / (r * r * oc)
-    ioc2 = 1.0 / (oc * oc)
-    c3 = 3.0 * c
-    hxx = -(uxx + q * (1.0 - uxx)) * inv_s2 + (c3 * uxx - 2.0 * fx * ux - c) * ir2oc
-    hxx -= gcx * gcx * ioc2
-    hyy = -(uyy + q * (1.0 - uyy)) * inv_s2 + (c3 * uyy - 2.0 * fy * uy - c) * ir2oc
-    hyy -= gcy * gcy * ioc2
-    hxy = -uxy * (1.0 - q) * inv_s2 + (c3 * uxy - fx * uy - fy * ux) * ir2oc - gcx * gcy * ioc2
-    parts = (val, gx, gy, hxx, hxy, hyy)
-    if m is None:
-        return tuple(t.sum(-1) for t in parts)
-    return tuple((t * m).sum(-1) for t in parts)
+    d = z[:, :, None] - tz[:, None, :]  # (B, S, K)
+    ir = 1.0 / np.maximum(np.abs(d), 1e-12)
+    u = d * ir
+    fk = f[:, None, :]
+    c = (u * fk.conj()).real
+    ioc = 1.0 / np.maximum(1.0 + c, _LOG_FLOOR)
+    inv_s = 1.0 / spec.sigma
+    zz = inv_s / ir - spec.d_opt * inv_s  # (r - d_opt) / sigma
+    val = -np.log(ioc) - 0.5 * zz * zz  # + log(1/2) per target, a constant left out
+    gc = (fk - c * u) * ir  # gradient of c
+    g = gc * ioc - (zz * inv_s) * u
+    # Hessians: distance term -[(1-q) u u^T + q I] / s^2 with 1 - q = d_opt / r; facing term
+    # from c's Hessian [-(f u^T + u f^T) - c I + 3c u u^T] / r^2 and -grad(c) grad(c)^T / oc^2.
+    dr = spec.d_opt * ir
+    ir2oc = ir * ir * ioc
+    hoc2 = 0.5 * ioc * ioc
+    t = (dr - 2.0) * (0.5 * inv_s * inv_s) - 0.5 * c * ir2oc - (gc * gc.conj()).real * hoc2
+    w = (dr * (-0.5 * inv_s * inv_s) + 1.5 * c * ir2oc) * (u * u)
+    w -= (fk * ir2oc) * u + gc * gc * hoc2
+    if m is not None:
+        val, g, t, w = val * m, g * m, t * m, w * m
+    return val.sum(-1), g.sum(-1), t.sum(-1), w.sum(-1)
 
 
 def _newton_ascent(
-    p: FloatArray, tgt: FloatArray, mask: np.ndarray, spec: ViewSpec, *, xtol: float
-) -> tuple[FloatArray, FloatArray, tuple[FloatArray, ...], np.ndarray, int, int]:
-    """Trust-region Newton ascent of all seeds at once.
+    z: np.ndarray, tz: np.ndarray, f: np.ndarray, mask: np.ndarray, spec: ViewSpec, *,
+    xtol: float,
+) -> tuple[np.ndarray, FloatArray, FloatArray, np.ndarray, int, int]:
+    """Trust-region Newton ascent of all seeds ``z`` (B, S, complex) at once.
 
-    Returns points (B, S, 2), log values, Hessian components, converged flags,
-    iterations and evaluations. Seeds whose step turns non-finite (a degenerate
-    spot such as two coincident targets) stop where they are.
+    Returns points (B, S, complex), log values, the Hessian's largest eigenvalue
+    (inf for a seed merged into another's maximum), converged flags, iterations
+    and evaluations. Seeds whose step turns non-finite (a degenerate spot such as
+    two coincident targets) stop where they are.
     """
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-        return _newton_loop(p, tgt, mask, spec, xtol)
+        return _newton_loop(z, tz, f, mask, spec, xtol)
 
 
 def _newton_loop(
-    p: FloatArray, tgt: FloatArray, mask: np.ndarray, spec: ViewSpec, xtol: float
-) -> tuple[FloatArray, FloatArray, tuple[FloatArray, ...], np.ndarray, int, int]:
-    fdir = _facing_dirs(tgt, spec)
+    z: np.ndarray, tz: np.ndarray, f: np.ndarray, mask: np.ndarray, spec: ViewSpec,
+    xtol: float,
+) -> tuple[np.ndarray, FloatArray, FloatArray, np.ndarray, int, int]:
     m = None if mask.all() else mask[:, None, :].astype(float)
     # a seed exactly on a target has no direction to it: nudge it in front of that target
-    gap = np.linalg.norm(p[:, :, None, :] - tgt[:, None, :, :2], axis=-1)  # (B, S, K)
-    hit = (gap < 1e-9 * spec.d_opt) & mask[:, None, :]
-    nudge = (hit[..., None] * fdir[:, None]).sum(axis=2) * (1e-3 * spec.d_opt)
-    p = p + nudge
-    px, py = p[..., 0].copy(), p[..., 1].copy()
-    val, gx, gy, hxx, hxy, hyy = _log_objective(px, py, tgt, fdir, m, spec)
-    radius = np.full(px.shape, spec.sigma)
-    done = np.zeros(px.shape, dtype=bool)
-    n_eval = px.size
+    hit = (np.abs(z[:, :, None] - tz[:, None, :]) < 1e-9 * spec.d_opt) & mask[:, None, :]
+    if hit.any():
+        z = z + (hit * f[:, None, :]).sum(axis=2) * (1e-3 * spec.d_opt)
+    val, g, t, w = _log_objective(z, tz, f, m, spec)
+    radius = np.full(z.shape, spec.sigma)
+    done = np.zeros(z.shape, dtype=bool)
+    n_eval = z.size
     floor_shift = 1e-6 / spec.sigma**2
+    merge_radius = spec.sigma / 20.0
+    merged = np.zeros(z.shape, dtype=bool)
     iterations = 0
     for iterations in range(1, _MAX_ITER + 1):  # noqa: B007 (reported after the loop)
         # shift the Hessian until it is negative definite: always an ascent direction
-        lam_max = 0.5 * (hxx + hyy) + np.sqrt(0.25 * (hxx - hyy) ** 2 + hxy * hxy)
-        shift = np.maximum(lam_max + floor_shift, 0.0)
-        a, d = hxx - shift, hyy - shift
-        det = a * d - hxy * hxy
-        sx = (hxy * gy - d * gx) / det
-        sy = (hxy * gx - a * gy) / det
-        length = np.sqrt(sx * sx + sy * sy)
+        aw = np.abs(w)
+        tt = t - np.maximum(t + aw + floor_shift, 0.0)
+        step = (w * np.conj(g) - tt * g) / (tt * tt - aw * aw)
+        length = np.abs(step)
         # a degenerate seed (on a target, or a flat plateau) stops where it is
         bad = ~np.isfinite(length)
-        done |= bad
-        sx, sy, length = np.where(bad, 0.0, sx), np.where(bad, 0.0, sy), np.where(bad, 0.0, length)
+        if bad.any():
+            done |= bad
+            step[bad], length[bad] = 0.0, 0.0
         # converged: a full Newton step this short, or a gain below rounding of log E
-        gain = 0.5 * (gx * sx + gy * sy)
+        gain = 0.5 * (g.real * step.real + g.imag * step.imag)
         done |= (length <= xtol) | (gain <= 1e-15 * (1.0 + np.abs(val)))
         if done.all():
             break
         scale = np.where(done, 0.0, np.minimum(1.0, radius / np.maximum(length, 1e-300)))
-        tx, ty = px + scale * sx, py + scale * sy
-        trial = _log_objective(tx, ty, tgt, fdir, m, spec)
+        trial = z + scale * step
+        tval, tg, tt_, tw = _log_objective(trial, tz, f, m, spec)
         n_eval += int((~done).sum())
-        better = (trial[0] >= val) & ~done & np.isfinite(trial[0])
-        px, py = np.where(better, tx, px), np.where(better, ty, py)
-        val, gx, gy, hxx, hxy, hyy = (
-            np.where(better, new, old)
-            for new, old in zip(trial, (val, gx, gy, hxx, hxy, hyy), strict=True)
-        )
+        better = (tval >= val) & ~done & np.isfinite(tval)
+        z = np.where(better, trial, z)
+        val = np.where(better, tval, val)
+        g = np.where(better, tg, g)
+        t = np.where(better, tt_, t)
+        w = np.where(better, tw, w)
         radius = np.where(better, np.minimum(2.0 * radius, 4.0 * spec.d_opt), 0.25 * radius)
         done |= radius <= xtol
-    return np.stack([px, py], axis=-1), val, (hxx, hxy, hyy), done, iterations, n_eval
+        # a climbing seed that enters the close neighbourhood (sigma / 20) of a converged,
+        # higher maximum would end there: it merges now instead of crawling the last metres
+        if done.any() and not done.all():
+            near = np.abs(z[:, :, None] - z[:, None, :]) < merge_radius  # (B, S, S)
+            above = near & done[:, None, :] & (val[:, None, :] > val[:, :, None])
+            merged |= above.any(axis=-1) & ~done
+            done |= merged
+    # merged seeds duplicate the maximum they joined: flag them as no maximum of their own
+    lam_max = np.where(merged, np.inf, t + np.abs(w))
+    return z, val, lam_max, done, iterations, n_eval
 
 
 def _as_groups(targets: Any, mask: Any) -> tuple[FloatArray, np.ndarray]:
@@ -275,50 +290,49 @@ def _as_groups(targets: Any, mask: Any) -> tuple[FloatArray, np.ndarray]:
 def _solve(
     tgt: FloatArray, mask: np.ndarray, spec: ViewSpec, unique_rtol: float, xtol: float
 ) -> dict[str, Any]:
-    seeds, valid = _seeds(tgt, mask, spec)
-    p, _, (hxx, hxy, hyy), done, nit, nfev = _newton_ascent(seeds, tgt, mask, spec, xtol=xtol)
-    b, s, _ = p.shape
+    tz, f = _complex_targets(tgt, spec)
+    seeds, valid = _seeds(tz, f, mask, spec)
+    z, _, lam_max, done, nit, nfev = _newton_ascent(seeds, tz, f, mask, spec, xtol=xtol)
+    b, s = z.shape
+    p = np.stack([z.real, z.imag], axis=-1)
     # true scores, with the fov / max_range cut-offs; padding targets count as factor 1
-    e = np.asarray(evaluate(p[:, :, None, :], tgt[:, None], spec))  # (B, S, K)
+    e = _evaluate_pairs(p[:, :, None, :], tgt[:, None], spec)  # (B, S, K)
     score = np.where(mask[:, None, :], e, 1.0).prod(-1)
     if spec.fov is not None:
         ok = np.stack([np.asarray(fits_in_fov(p[i], tgt[i][mask[i]], spec.fov)) for i in range(b)])
         score = np.where(ok, score, 0.0)
-    with np.errstate(over="ignore", invalid="ignore"):
-        lam_max = 0.5 * (hxx + hyy) + np.sqrt(0.25 * (hxx - hyy) ** 2 + hxy * hxy)
-    on_target = (
-        np.linalg.norm(p[:, :, None, :] - tgt[:, None, :, :2], axis=-1) < 1e-6 * spec.d_opt
-    ) & mask[:, None, :]
-    is_max = valid & (lam_max < 0) & ~on_target.any(axis=-1)
-    # merge seeds that reached the same maximum; keep the first of each cluster
-    merge = 1e-6 * (spec.d_opt + spec.sigma)
-    gap = np.linalg.norm(p[:, :, None] - p[:, None], axis=-1)  # (B, S, S)
-    same = (gap <= merge) & is_max[:, None, :] & is_max[:, :, None]
-    earlier = np.tril(np.ones((s, s), dtype=bool), -1)
-    first = is_max & ~(same & earlier).any(axis=-1)
+    on_target = (np.abs(z[:, :, None] - tz[:, None, :]) < 1e-6 * spec.d_opt) & mask[:, None, :]
+    with np.errstate(invalid="ignore"):
+        is_max = valid & (lam_max < 0) & ~on_target.any(axis=-1)
+    # seeds that reached the same maximum: keep the first of each cluster
+    same = np.abs(z[:, :, None] - z[:, None, :]) <= 1e-6 * (spec.d_opt + spec.sigma)
+    same &= is_max[:, None, :] & is_max[:, :, None]
+    first = is_max & ~(same & _strictly_lower(s)).any(axis=-1)
     ranked = np.where(first, score, -1.0)
     order = np.argsort(-ranked, axis=1, kind="stable")
     rows = np.arange(b)
-    best = order[:, 0]
     # a group with no valid maximum (cannot happen for sane input) falls back to seed 0
-    best = np.where(first[rows, best], best, 0)
-    second = np.where(s > 1, ranked[rows, order[:, 1]] if s > 1 else -1.0, -1.0)
+    best = np.where(first[rows, order[:, 0]], order[:, 0], 0)
     best_score = score[rows, best]
-    runner = np.clip(second, 0.0, None)
-    unique = runner < (1.0 - unique_rtol) * best_score
+    runner = np.clip(ranked[rows, order[:, 1]], 0.0, None) if s > 1 else np.zeros(b)
     return {
         "positions": p[rows, best],
         "scores": best_score,
-        "unique": unique,
+        "unique": runner < (1.0 - unique_rtol) * best_score,
         "runner_up": runner,
         "n_maxima": first.sum(axis=1),
         "converged": done.all(axis=1),
         "nit": nit,
         "nfev": nfev,
         "points": p,
-        "point_scores": np.where(first, score, -1.0),
+        "point_scores": ranked,
         "order": order,
     }
+
+
+@functools.lru_cache(maxsize=64)
+def _strictly_lower(s: int) -> np.ndarray:
+    return np.tril(np.ones((s, s), dtype=bool), -1)
 
 
 def optimal_positions(
@@ -327,7 +341,7 @@ def optimal_positions(
     *,
     mask: Any = None,
     unique_rtol: float = UNIQUE_RTOL,
-    xtol: float = 1e-10,
+    xtol: float = 1e-8,
 ) -> PlacementBatch:
     """Place one camera for each of B target groups in one vectorised call.
 
@@ -434,7 +448,7 @@ def optimal_position(
     spec: ViewSpec,
     *,
     unique_rtol: float = UNIQUE_RTOL,
-    xtol: float = 1e-10,
+    xtol: float = 1e-8,
 ) -> Placement:
     """The best position of one camera watching all ``targets``, eqs. (4)-(5).
 
