@@ -152,6 +152,15 @@ def e_facing(cameras: Any, targets: Any, spec: ViewSpec) -> float | FloatArray:
     the camera (at the desired offset), 0 when it faces straight away. A camera
     exactly on the target scores 0.
 
+    Parameters
+    ----------
+    cameras : array_like, shape (..., 2)
+        Camera positions (x, y).
+    targets : array_like, shape (..., 3)
+        Target poses (x, y, phi); broadcast against ``cameras``.
+    spec : ViewSpec
+        Uses ``facing_offset``.
+
     Examples
     --------
     >>> spec = ViewSpec(2.0, 0.4)
@@ -295,6 +304,13 @@ def evaluate_combined(cameras: Any, targets: Any, spec: ViewSpec) -> float | Flo
 def evaluate_gradient(cameras: Any, targets: Any, spec: ViewSpec) -> FloatArray:
     """Gradient of :func:`evaluate` with respect to the camera position.
 
+    Parameters
+    ----------
+    cameras : array_like, shape (..., 2)
+    targets : array_like, shape (..., 3)
+        Broadcast against ``cameras``.
+    spec : ViewSpec
+
     Returns
     -------
     ndarray, shape (..., 2)
@@ -324,6 +340,12 @@ def evaluate_combined_gradient(cameras: Any, targets: Any, spec: ViewSpec) -> Fl
 
     The ``fov`` and ``max_range`` cut-offs are steps; where they zero
     :func:`evaluate_combined` the gradient is 0 too.
+
+    Parameters
+    ----------
+    cameras : array_like, shape (..., 2)
+    targets : array_like, shape (K, 3)
+    spec : ViewSpec
 
     Returns
     -------
