@@ -28,6 +28,7 @@ from .evaluation import (
 )
 from .optics import field_of_view, focal_length_px, image_fraction, optimal_distance
 from .placement import Placement, PlacementBatch, optimal_position, optimal_positions
+from .scheduling import Plan, Planner, group_targets
 
 __all__ = [
     "FrontviewError",
@@ -35,6 +36,8 @@ __all__ = [
     "NonFiniteError",
     "Placement",
     "PlacementBatch",
+    "Plan",
+    "Planner",
     "PlanningError",
     "ScenarioError",
     "ViewSpec",
@@ -48,6 +51,7 @@ __all__ = [
     "field_of_view",
     "fits_in_fov",
     "focal_length_px",
+    "group_targets",
     "image_fraction",
     "optimal_distance",
     "optimal_position",

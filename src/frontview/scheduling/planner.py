@@ -1,0 +1,303 @@
+"""The scheduler of Section IV.B as one object: :class:`Planner`.
+
+Every ``dT`` the simulator calls :meth:`Planner.plan` with the robots and the
+estimated targets (step 1 happens elsewhere). The planner groups the targets
+(step 2, :func:`~frontview.scheduling.grouping.group_targets`), places one
+camera per group, assigns free robots to the goals (step 3, a policy from
+:mod:`frontview.scheduling.assignment`) and releases the rest (step 4 is the
+controllers' job).
+
+Short of robots, groups are served in :data:`PRIORITY` order and the targets of
+the others are reported in :attr:`Plan.unobserved`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import KW_ONLY, dataclass, field
+from typing import Any
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+from scipy.sparse import csr_matrix
+
+from .._validate import FloatArray, as_points
+from ..errors import InputShapeError, PlanningError
+from ..evaluation import ViewSpec
+from ..placement import UNIQUE_RTOL
+from ._oracle import BoolArray, IntArray
+from .assignment import AssignmentPolicy, AssignmentProblem, make_policy
+from .base import Plan
+from .grouping import as_targets, group_targets, validate_grouping_options
+
+__all__ = ["PRIORITY", "Planner", "incumbents"]
+
+PRIORITY = (
+    "groups with more targets first, then higher score, then lower group index "
+    "(the group's position in Plan.groups)"
+)
+
+
+def _as_robots(robots: Any) -> FloatArray:
+    try:
+        arr = np.asarray(robots, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise InputShapeError(f"robots must be a numeric array of shape (M, >=2): {exc}") from None
+    if arr.size == 0 and arr.ndim <= 2:
+        return np.zeros((0, 2))
+    if arr.ndim != 2 or arr.shape[1] < 2:
+        raise InputShapeError(f"robots must have shape (M, >=2), got shape {arr.shape}")
+    return as_points(arr, "robots", arr.shape[1])
+
+
+def _as_flags(value: Any, m: int) -> BoolArray:
+    if value is None:
+        return np.ones(m, dtype=bool)
+    arr = np.asarray(value)
+    if arr.shape != (m,):
+        raise InputShapeError(
+            f"available must have shape ({m},) (one flag per robot), got shape {arr.shape}"
+        )
+    if arr.dtype != bool:
+        ok = arr.dtype.kind in "iuf" and bool(np.all((arr == 0) | (arr == 1)))
+        if not ok:
+            raise PlanningError(f"available must hold booleans, got {arr.tolist()!r}")
+    return arr.astype(bool)
+
+
+def _as_energy(value: Any, m: int) -> FloatArray:
+    if value is None:
+        return np.zeros(m)
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise PlanningError(f"energy_used must be numbers, got {value!r}") from exc
+    if arr.shape != (m,):
+        raise InputShapeError(
+            f"energy_used must have shape ({m},) (one value per robot), got shape {arr.shape}"
+        )
+    bad = np.flatnonzero(~np.isfinite(arr) | (arr < 0))
+    if bad.size:
+        i = int(bad[0])
+        raise PlanningError(f"energy_used must be finite and >= 0, got {arr[i]} at index {i}")
+    return arr
+
+
+def incumbents(
+    groups: tuple[tuple[int, ...], ...], previous: Plan, n_robots: int
+) -> IntArray:
+    """Robot that served each current group at the previous step, -1 for none.
+
+    Current and previous groups are matched one to one maximising the number of
+    shared targets (``linear_sum_assignment``); a group sharing no target with
+    its match has no incumbent. Target indices are taken to name the same
+    targets at both steps; indices beyond the current K, and robots beyond
+    ``n_robots``, are ignored.
+
+    Examples
+    --------
+    >>> prev = Plan(groups=((0, 1), (2,)), goals=[[0, 0], [1, 1]], scores=[1, 1],
+    ...             unique=[True, True], assignment=[4, 2], n_robots=5, n_targets=3)
+    >>> incumbents(((0,), (1, 2)), prev, 5)  # the one-to-one match sharing most targets
+    array([4, 2])
+    """
+    g = len(groups)
+    out = np.full(g, -1, dtype=np.int64)
+    if g == 0 or not previous.groups:
+        return out
+    k = 1 + max(max(grp) for grp in groups)
+    cur = _indicator(groups, k)
+    prev = _indicator(previous.groups, k)
+    overlap = np.asarray((cur @ prev.T).todense())
+    if not overlap.any():
+        return out
+    rows, cols = linear_sum_assignment(overlap, maximize=True)
+    robot = previous.assignment[cols]
+    ok = (overlap[rows, cols] > 0) & (robot >= 0) & (robot < n_robots)
+    out[rows[ok]] = robot[ok]
+    return out
+
+
+def _indicator(groups: tuple[tuple[int, ...], ...], k: int) -> csr_matrix:
+    sizes = np.fromiter((len(grp) for grp in groups), dtype=np.int64, count=len(groups))
+    cols = np.fromiter((t for grp in groups for t in grp), dtype=np.int64, count=int(sizes.sum()))
+    rows = np.repeat(np.arange(len(groups)), sizes)
+    keep = cols < k
+    return csr_matrix(
+        (np.ones(int(keep.sum())), (rows[keep], cols[keep])), shape=(len(groups), k)
+    )
+
+
+@dataclass(frozen=True)
+class Planner:
+    """Sensor selection and scheduling of Section IV.B, one call per ``dT``.
+
+    Parameters
+    ----------
+    spec : ViewSpec
+        The evaluation model (eqs. 1-5).
+    threshold : float, optional
+        Minimum acceptable evaluation of a camera watching a group, in (0, 1];
+        the paper uses 0.5.
+    assignment : str or AssignmentPolicy, optional
+        Step-3 policy: ``"greedy"`` (default, the paper's rule),
+        ``"hungarian"``, ``"energy"``, or a policy instance with options
+        (e.g. ``EnergyPolicy(weight=2.0)``).
+    hysteresis : float, optional
+        Relative margin in [0, 1): a robot keeps its group unless a switch
+        saves more than this fraction of its cost (default 0.2).
+    hysteresis_distance : float, optional
+        Absolute margin added to the relative one, in metres (default 0).
+    grouping : {"auto", "exact", "greedy"}, optional
+        Step-2 method (see :func:`~frontview.scheduling.grouping.group_targets`).
+    exact_limit : int, optional
+        Largest cluster solved by exact search (default 8).
+    unique_rtol : float, optional
+        Uniqueness tolerance of the placement.
+
+    Attributes
+    ----------
+    policy : AssignmentPolicy
+        The resolved step-3 policy.
+
+    Examples
+    --------
+    The first simulation of the paper, at a moment when one camera suffices:
+
+    >>> planner = Planner(ViewSpec(2.0, 0.4), threshold=0.5)
+    >>> targets = [[0.0, 0.0, np.pi / 2], [1.0, 0.0, np.pi / 2]]
+    >>> plan = planner.plan([[0.0, 3.0], [4.0, 0.0]], targets)
+    >>> plan.groups, plan.assignment, plan.released
+    (((0, 1),), array([0]), (1,))
+    >>> Planner(ViewSpec(2.0, 0.4), threshold=-0.1)
+    Traceback (most recent call last):
+    ...
+    frontview.errors.PlanningError: Planner.threshold must be in (0, 1], got -0.1
+    """
+
+    spec: ViewSpec
+    _: KW_ONLY
+    threshold: float = 0.5
+    assignment: str | AssignmentPolicy = "greedy"
+    hysteresis: float = 0.2
+    hysteresis_distance: float = 0.0
+    grouping: str = "auto"
+    exact_limit: int = 8
+    unique_rtol: float = UNIQUE_RTOL
+    policy: AssignmentPolicy = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.spec, ViewSpec):
+            raise PlanningError(f"Planner.spec must be a ViewSpec, got {self.spec!r}")
+        validate_grouping_options(
+            "Planner", self.threshold, self.grouping, self.exact_limit, self.unique_rtol
+        )
+        for name, value, ok, want in (
+            ("hysteresis", self.hysteresis, lambda v: 0.0 <= v < 1.0, "in [0, 1)"),
+            ("hysteresis_distance", self.hysteresis_distance, lambda v: v >= 0.0, ">= 0"),
+        ):
+            if (
+                not isinstance(value, (int, float))
+                or isinstance(value, bool)
+                or not math.isfinite(value)
+                or not ok(value)
+            ):
+                raise PlanningError(f"Planner.{name} must be {want}, got {value!r}")
+        if isinstance(self.assignment, AssignmentPolicy):
+            policy = self.assignment
+        elif isinstance(self.assignment, str):
+            try:
+                policy = make_policy(self.assignment)
+            except PlanningError as exc:
+                raise PlanningError(f"Planner.assignment: {exc}") from None
+        else:
+            raise PlanningError(
+                f"Planner.assignment must be a policy name or an AssignmentPolicy, "
+                f"got {self.assignment!r}"
+            )
+        object.__setattr__(self, "policy", policy)
+
+    def plan(
+        self,
+        robots: Any,
+        targets: Any,
+        *,
+        available: Any = None,
+        energy_used: Any = None,
+        previous: Plan | None = None,
+    ) -> Plan:
+        """One planning step: group, place, assign, release.
+
+        Parameters
+        ----------
+        robots : array_like, shape (M, >=2)
+            Robot positions in the first two columns; further columns (heading,
+            pan) are ignored.
+        targets : array_like, shape (K, 3)
+            Estimated target poses (x, y, phi).
+        available : array_like of bool, shape (M,), optional
+            False for robots that cannot take a task (empty battery). Default all.
+        energy_used : array_like, shape (M,), optional
+            Energy each robot has used so far (>= 0); the ``"energy"`` policy
+            charges for it. Default zeros.
+        previous : Plan, optional
+            The previous step's plan, for hysteresis.
+
+        Returns
+        -------
+        Plan
+
+        Raises
+        ------
+        InputShapeError, NonFiniteError, PlanningError
+            For inputs of the wrong shape, NaN or infinite entries, or invalid
+            flags and energies.
+        """
+        pos = _as_robots(robots)
+        m = pos.shape[0]
+        tgt = as_targets(targets)
+        avail = _as_flags(available, m)
+        energy = _as_energy(energy_used, m)
+        if previous is not None and not isinstance(previous, Plan):
+            raise PlanningError(f"previous must be a Plan or None, got {type(previous).__name__}")
+        grouping = group_targets(
+            tgt, self.spec, threshold=self.threshold, method=self.grouping,
+            exact_limit=self.exact_limit, unique_rtol=self.unique_rtol,
+        )
+        n_groups = len(grouping)
+        assignment = np.full(n_groups, -1, dtype=np.int64)
+        free = np.flatnonzero(avail)
+        n_serve = min(n_groups, free.size)
+        if n_serve:
+            sizes = np.fromiter((len(g) for g in grouping.groups), dtype=np.int64)
+            order = np.lexsort((np.arange(n_groups), -grouping.scores, -sizes))
+            served = np.sort(order[:n_serve])
+            held = np.full(n_groups, -1, dtype=np.int64)
+            if previous is not None:
+                held = incumbents(grouping.groups, previous, m)
+            row_of = np.full(m, -1, dtype=np.int64)
+            row_of[free] = np.arange(free.size)
+            held = held[served]
+            inc_rows = np.where(held >= 0, row_of[np.maximum(held, 0)], -1)
+            # per component: avoids an (n, G, 2) temporary, the larger cost at M = 1000
+            dx = pos[free, 0, None] - grouping.goals[None, served, 0]
+            dy = pos[free, 1, None] - grouping.goals[None, served, 1]
+            problem = AssignmentProblem(
+                distances=np.sqrt(dx * dx + dy * dy),
+                energy_used=energy[free],
+                incumbent=inc_rows,
+                hysteresis=float(self.hysteresis),
+                hysteresis_distance=float(self.hysteresis_distance),
+            )
+            assignment[served] = free[self.policy.assign(problem)]
+        return Plan(
+            groups=grouping.groups,
+            goals=grouping.goals,
+            scores=grouping.scores,
+            unique=grouping.unique,
+            assignment=assignment,
+            n_robots=m,
+            n_targets=tgt.shape[0],
+            exact=grouping.exact,
+            policy=self.policy.name,
+        )
