@@ -1,0 +1,206 @@
+"""The result of a simulation: every recorded quantity over time, saved as ``.npz``.
+
+Robots (cameras) and targets are numbered from 0 in every array; plots, file
+names and the paper number them from 1, so camera 1 is ``robots[:, 0]``.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .._io import atomic_path
+from .._validate import FloatArray
+
+__all__ = ["TRACE_ARRAYS", "Trace"]
+
+#: the array fields of a :class:`Trace`, in file order
+TRACE_ARRAYS = (
+    "t",
+    "robots",
+    "targets",
+    "goals",
+    "observer",
+    "camera_eval",
+    "target_eval",
+    "single_camera_best",
+    "single_camera_goal",
+    "energy",
+    "distance",
+    "available",
+    "plan_times",
+)
+
+
+@dataclass(frozen=True, kw_only=True, repr=False)
+class Trace:
+    """What a simulation recorded, sample by sample (T samples, M robots, K targets).
+
+    Attributes
+    ----------
+    t : ndarray, shape (T,)
+        Sample times, s.
+    robots : ndarray, shape (T, M, 4)
+        ``x, y, heading, pan`` of each robot (m, rad; pan in the world frame).
+    targets : ndarray, shape (T, K, 3)
+        True target poses ``x, y, phi``.
+    goals : ndarray, shape (T, M, 2)
+        Each robot's current goal; NaN when it has none (released, or its
+        battery is empty).
+    observer : ndarray of int, shape (T, K)
+        The robot observing target k, -1 when none.
+    camera_eval : ndarray, shape (T, M)
+        Eq. (5) at robot m's actual position for the targets it observes (0
+        for a target outside the field of view at the actual pan, when the
+        view spec has one); NaN when it observes none.
+    target_eval : ndarray, shape (T, K)
+        Eq. (3) of target k from its observer's actual pose; 0 when unobserved.
+    single_camera_best : ndarray, shape (T,)
+        The best evaluation one camera could have of all targets at once
+        (eq. 5 at the optimum of eq. 4): the top plots of Figs. 5 and 7. NaN
+        when not computed (more targets than the simulator's limit).
+    single_camera_goal : ndarray, shape (T, 2)
+        Where that camera would stand (the small circles of Figs. 4 and 6).
+    energy : ndarray, shape (T, M)
+        Cumulative energy used, J.
+    distance : ndarray, shape (T, M)
+        Cumulative path length, m (integrated at every step, so exact even when
+        samples are sparser than steps).
+    available : ndarray of bool, shape (T, M)
+        False once a robot's battery is empty.
+    plan_times : ndarray, shape (P,)
+        Times of the planning steps (every ``dT``).
+    meta : dict
+        JSON-able description: scenario name, ``dt``, ``plan_dt``,
+        ``threshold``, the view spec, controller, seed and so on.
+    """
+
+    t: FloatArray
+    robots: FloatArray
+    targets: FloatArray
+    goals: FloatArray
+    observer: np.ndarray
+    camera_eval: FloatArray
+    target_eval: FloatArray
+    single_camera_best: FloatArray
+    single_camera_goal: FloatArray
+    energy: FloatArray
+    distance: FloatArray
+    available: np.ndarray
+    plan_times: FloatArray
+    meta: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        n_t = len(self.t)
+        for name in TRACE_ARRAYS:
+            if name == "plan_times":
+                continue
+            arr = getattr(self, name)
+            if not isinstance(arr, np.ndarray) or len(arr) != n_t:
+                raise ValueError(
+                    f"Trace.{name} must be an array with {n_t} samples, got shape "
+                    f"{np.shape(arr)}"
+                )
+
+    @property
+    def n_robots(self) -> int:
+        """M, the number of robots."""
+        return int(self.robots.shape[1])
+
+    @property
+    def n_targets(self) -> int:
+        """K, the number of targets."""
+        return int(self.targets.shape[1])
+
+    @property
+    def threshold(self) -> float:
+        """The planner's evaluation threshold (``meta["threshold"]``, default 0.5)."""
+        value = self.meta.get("threshold")
+        return 0.5 if value is None else float(value)
+
+    def __len__(self) -> int:
+        return len(self.t)
+
+    def __repr__(self) -> str:
+        name = self.meta.get("name", "?")
+        span = f"{self.t[0]:.3g}..{self.t[-1]:.3g} s" if len(self.t) else "empty"
+        return (
+            f"Trace(name={name!r}, samples={len(self)}, t={span}, robots={self.n_robots}, "
+            f"targets={self.n_targets})"
+        )
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """The array fields by name."""
+        return {name: getattr(self, name) for name in TRACE_ARRAYS}
+
+    def equals(self, other: Trace) -> bool:
+        """Whether every array (NaN equal to NaN) and the metadata are identical."""
+        if self.meta != other.meta:
+            return False
+        return all(
+            a.shape == b.shape and a.dtype == b.dtype
+            and np.array_equal(a, b, equal_nan=a.dtype.kind == "f")
+            for a, b in zip(self.arrays().values(), other.arrays().values(), strict=True)
+        )
+
+    def save(self, path: str | os.PathLike[str]) -> None:
+        """Write the trace to ``path`` as a compressed ``.npz``, atomically.
+
+        The metadata goes in as a JSON string (``meta_json``), so loading needs
+        no pickles.
+        """
+        payload: dict[str, Any] = dict(self.arrays())
+        payload["meta_json"] = np.array(json.dumps(self.meta, sort_keys=True))
+        with atomic_path(path) as tmp, open(tmp, "wb") as fh:
+            np.savez_compressed(fh, **payload)
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> Trace:
+        """Read a trace written by :meth:`save`.
+
+        Raises
+        ------
+        ValueError
+            If the file lacks one of :data:`TRACE_ARRAYS`.
+
+        Examples
+        --------
+        >>> import tempfile, pathlib
+        >>> from frontview.sim.trace import _example_trace
+        >>> with tempfile.TemporaryDirectory() as d:
+        ...     p = pathlib.Path(d) / "trace.npz"
+        ...     _example_trace().save(p)
+        ...     Trace.load(p)
+        Trace(name='example', samples=2, t=0..0.1 s, robots=1, targets=1)
+        """
+        with np.load(path, allow_pickle=False) as data:
+            missing = [n for n in (*TRACE_ARRAYS, "meta_json") if n not in data.files]
+            if missing:
+                raise ValueError(f"{os.fspath(path)} is not a frontview trace: missing {missing}")
+            arrays = {name: data[name] for name in TRACE_ARRAYS}
+            meta = json.loads(str(data["meta_json"]))
+        return cls(**arrays, meta=meta)
+
+
+def _example_trace() -> Trace:
+    """A two-sample trace of one still robot and target, for examples."""
+    return Trace(
+        t=np.array([0.0, 0.1]),
+        robots=np.zeros((2, 1, 4)),
+        targets=np.tile([[[0.0, 2.0, -np.pi / 2]]], (2, 1, 1)),
+        goals=np.zeros((2, 1, 2)),
+        observer=np.zeros((2, 1), dtype=np.int64),
+        camera_eval=np.ones((2, 1)),
+        target_eval=np.ones((2, 1)),
+        single_camera_best=np.ones(2),
+        single_camera_goal=np.zeros((2, 2)),
+        energy=np.zeros((2, 1)),
+        distance=np.zeros((2, 1)),
+        available=np.ones((2, 1), dtype=bool),
+        plan_times=np.array([0.0]),
+        meta={"name": "example", "threshold": 0.5},
+    )
