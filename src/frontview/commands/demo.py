@@ -61,8 +61,19 @@ def write_figures(out: Path) -> list[Path]:
     return written
 
 
+#: the built-in scenarios of Section V that ``demo`` runs
+PAPER_SCENARIOS = ("paper-fig4", "paper-fig6")
+
+
 def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     write_figures(out)
     print(f"wrote the figures into {out}/")
+    if args.figures_only:
+        return 0
+    from .run import run_scenario
+
+    for name in PAPER_SCENARIOS:
+        result = run_scenario(name, out / name, seed=args.seed)
+        print(f"{name}: wrote {', '.join(sorted(p.name for p in result.files))} into {out / name}/")
     return 0
