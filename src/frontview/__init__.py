@@ -28,20 +28,29 @@ from .evaluation import (
 )
 from .optics import field_of_view, focal_length_px, image_fraction, optimal_distance
 from .placement import Placement, PlacementBatch, optimal_position, optimal_positions
+from .metrics import Metrics, compute_metrics
+from .scenario import Scenario, load_scenario, simulate
 from .scheduling import Plan, Planner, group_targets
+from .sim import SimConfig, Simulator, Trace
 
 __all__ = [
     "FrontviewError",
     "InputShapeError",
     "NonFiniteError",
+    "Metrics",
     "Placement",
     "PlacementBatch",
     "Plan",
     "Planner",
     "PlanningError",
+    "Scenario",
     "ScenarioError",
+    "SimConfig",
+    "Simulator",
+    "Trace",
     "ViewSpec",
     "__version__",
+    "compute_metrics",
     "e_dist",
     "e_facing",
     "evaluate",
@@ -53,7 +62,9 @@ __all__ = [
     "focal_length_px",
     "group_targets",
     "image_fraction",
+    "load_scenario",
     "optimal_distance",
     "optimal_position",
     "optimal_positions",
+    "simulate",
 ]

@@ -69,6 +69,18 @@ def simulate(
     progress: Callable[[float], None] | None = None,
     planner: Any = None,
 ) -> Trace:
-    """Run ``scenario`` and return its trace; ``seed`` overrides the scenario's seed."""
+    """Run ``scenario`` and return its trace.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        From :func:`load_scenario` or :func:`parse_scenario`.
+    seed : int or Generator, optional
+        Overrides the scenario's own seed.
+    progress : callable, optional
+        Called with the completed fraction of the run.
+    planner : object, optional
+        Replaces the scenario's planner (anything with the ``Planner.plan`` signature).
+    """
     sim = build_simulator(scenario, planner=planner)
     return sim.run(seed=scenario.seed if seed is None else seed, progress=progress)

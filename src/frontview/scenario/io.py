@@ -64,6 +64,11 @@ def load_scenario(name_or_path: str | os.PathLike[str]) -> Scenario:
     A string that names an existing file is read as a file; otherwise it must
     be a built-in name (see :func:`builtin_names`).
 
+    Parameters
+    ----------
+    name_or_path : str or path
+        A built-in scenario name (``frontview scenarios`` lists them) or a YAML file.
+
     Raises
     ------
     ScenarioError
