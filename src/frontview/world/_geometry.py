@@ -1,0 +1,154 @@
+"""Vectorised plane geometry of the world modules: points (..., 2), segments (E, 2, 2).
+
+Plain numpy kernels: they do not know about regions, so visibility, placement
+and navigation use the same arithmetic and the same tolerances.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import shapely
+from shapely.geometry.base import BaseGeometry
+
+from .._validate import FloatArray
+
+__all__ = [
+    "closest_points_on_segments",
+    "cross2",
+    "point_segment_distance",
+    "polygon_parts",
+    "ring_edges",
+    "segments_cross",
+]
+
+#: Upper bound on the number of elements of one temporary (pairs x edges) array, so
+#: that 10^5 x 200 problems run in chunks that stay in cache-friendly sizes.
+CHUNK_ELEMENTS = 1 << 20
+#: Block size of :func:`segments_cross`: its many passes are fastest when a block fits in cache.
+SEGMENT_CHUNK = 1 << 15
+
+
+def cross2(ax: FloatArray, ay: FloatArray, bx: FloatArray, by: FloatArray) -> FloatArray:
+    """z-component of the cross product ``a x b``, component-wise."""
+    return ax * by - ay * bx
+
+
+def closest_points_on_segments(points: FloatArray, edges: FloatArray) -> tuple[FloatArray, ...]:
+    """Closest point of every segment to every point.
+
+    Parameters
+    ----------
+    points : ndarray, shape (N, 2)
+    edges : ndarray, shape (E, 2, 2)
+        Segments ``edges[e, 0] -> edges[e, 1]``.
+
+    Returns
+    -------
+    cx, cy, dist : ndarray, each shape (N, E)
+        Closest point on each segment and its distance.
+    """
+    ax, ay = edges[:, 0, 0], edges[:, 0, 1]
+    ex, ey = edges[:, 1, 0] - ax, edges[:, 1, 1] - ay
+    len2 = np.maximum(ex * ex + ey * ey, 1e-300)
+    px, py = points[:, 0:1], points[:, 1:2]
+    t = np.clip(((px - ax) * ex + (py - ay) * ey) / len2, 0.0, 1.0)
+    cx, cy = ax + t * ex, ay + t * ey
+    return cx, cy, np.hypot(cx - px, cy - py)
+
+
+def point_segment_distance(points: FloatArray, edges: FloatArray) -> FloatArray:
+    """Distance from each point to the nearest of ``edges``.
+
+    Parameters
+    ----------
+    points : ndarray, shape (N, 2)
+    edges : ndarray, shape (E, 2, 2)
+
+    Returns
+    -------
+    ndarray, shape (N,)
+        ``inf`` when there are no edges.
+    """
+    n = points.shape[0]
+    out = np.full(n, np.inf)
+    if edges.shape[0] == 0:
+        return out
+    step = max(1, CHUNK_ELEMENTS // edges.shape[0])
+    for lo in range(0, n, step):
+        hi = min(lo + step, n)
+        out[lo:hi] = closest_points_on_segments(points[lo:hi], edges)[2].min(axis=1)
+    return out
+
+
+def segments_cross(p: FloatArray, q: FloatArray, edges: FloatArray) -> np.ndarray:
+    """Whether each segment ``p[i] -> q[i]`` properly crosses any of ``edges``.
+
+    "Properly" means the two segments meet in a single point interior to both:
+    touching an endpoint or a vertex, or running along an edge, is not a
+    crossing. Those contacts keep the segment in the closed free space, which
+    is the convention of :func:`shapely.covers`.
+
+    Parameters
+    ----------
+    p, q : ndarray, shape (N, 2)
+    edges : ndarray, shape (E, 2, 2)
+
+    Returns
+    -------
+    ndarray of bool, shape (N,)
+    """
+    n = p.shape[0]
+    out = np.zeros(n, dtype=bool)
+    if edges.shape[0] == 0 or n == 0:
+        return out
+    ax, ay = edges[:, 0, 0], edges[:, 0, 1]
+    bx, by = edges[:, 1, 0], edges[:, 1, 1]
+    ex, ey = bx - ax, by - ay
+    px, py, qx, qy = p[:, 0:1], p[:, 1:2], q[:, 0:1], q[:, 1:2]
+    dx, dy = qx - px, qy - py
+    # Each orientation is written as cross(u, r - s) so that it is exactly 0 when r is s or
+    # the far end of u (x*y - y*x rounds to 0): segments between vertices, the roadmap's
+    # bread and butter, then never count as crossing the edges they start or end on.
+    # In-place passes over cache-sized blocks keep the (chunk, E) work fast.
+    step = max(1, SEGMENT_CHUNK // edges.shape[0])
+    for lo in range(0, n, step):
+        s = slice(lo, min(lo + step, n))
+        o1 = (py[s] - ay) * ex
+        o1 -= (px[s] - ax) * ey
+        o2 = (qy[s] - ay) * ex
+        o2 -= (qx[s] - ax) * ey
+        o1 *= o2
+        hit = o1 < 0.0  # p and q strictly on opposite sides of the edge's line ...
+        o3 = (ay - py[s]) * dx[s]
+        o3 -= (ax - px[s]) * dy[s]
+        o4 = (by - py[s]) * dx[s]
+        o4 -= (bx - px[s]) * dy[s]
+        o3 *= o4
+        hit &= o3 < 0.0  # ... and the edge's ends strictly on opposite sides of the segment's
+        out[s] = hit.any(axis=1)
+    return out
+
+
+def ring_edges(geom: BaseGeometry) -> FloatArray:
+    """All ring edges of a (Multi)Polygon, shape (E, 2, 2), zero-length edges dropped.
+
+    Edges keep the rings' orientation: for :func:`shapely.orient_polygons`
+    output, the polygon's interior is on the left of every edge.
+    """
+    rings = shapely.get_rings(polygon_parts(geom))  # get_rings skips multi-part geometries
+    if len(rings) == 0:
+        return np.zeros((0, 2, 2))
+    coords, index = shapely.get_coordinates(rings, return_index=True)
+    same_ring = index[:-1] == index[1:]
+    edges = np.stack([coords[:-1][same_ring], coords[1:][same_ring]], axis=1)
+    keep = np.hypot(edges[:, 1, 0] - edges[:, 0, 0], edges[:, 1, 1] - edges[:, 0, 1]) > 0.0
+    out = np.ascontiguousarray(edges[keep])
+    out.setflags(write=False)
+    return out
+
+
+def polygon_parts(geom: BaseGeometry) -> np.ndarray:
+    """The non-empty Polygon parts of a geometry (a Polygon, MultiPolygon or collection)."""
+    parts = shapely.get_parts(geom)
+    keep = (shapely.get_type_id(parts) == 3) & ~shapely.is_empty(parts)
+    return np.asarray(parts[keep])

@@ -1,0 +1,276 @@
+"""Navigation for a team of disc robots: roadmap paths, path following, collision avoidance.
+
+The pure pieces are :func:`preferred_velocities` (head for the current
+waypoint) and :func:`frontview.world.avoidance.safe_velocities` (keep apart
+and off the walls). :class:`Navigator` is the stateful shell the simulator
+holds: it plans paths when goals change, moves each robot's waypoint along
+its path (skipping to the farthest waypoint already in clear view, and
+replanning when a robot has been pushed out of sight of its path), and
+returns safe velocities every step.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import shapely
+
+from .._validate import FloatArray, as_matrix
+from ..errors import InputShapeError, PlanningError
+from ._geometry import ring_edges, segments_cross
+from .avoidance import safe_velocities
+from .region import Region
+from .roadmap import Roadmap
+
+__all__ = ["NavigationParams", "Navigator", "preferred_velocities"]
+
+_LOOKAHEAD = 3  # waypoints checked for a clear view per step
+_STUCK_SPEED = 0.1  # fraction of max_speed below which a robot that wants to move is held
+_STUCK_STEPS = 10  # steps held before the right-hand-rule sidestep
+_DETOUR_STEPS = 10  # steps of sidestepping
+
+
+def preferred_velocities(
+    positions: Any, waypoints: Any, max_speed: Any, *, dt: float
+) -> FloatArray:
+    """Straight at each robot's waypoint at full speed, slowing to land on it within one step.
+
+    Parameters
+    ----------
+    positions, waypoints : array_like, shape (M, 2)
+    max_speed : float or array_like, shape (M,)
+    dt : float
+        Step length, seconds (> 0).
+
+    Returns
+    -------
+    ndarray, shape (M, 2)
+        Speed ``min(max_speed, distance / dt)``, 0 on the waypoint.
+
+    Examples
+    --------
+    >>> preferred_velocities([[0.0, 0.0], [0.0, 0.0]], [[3.0, 4.0], [0.05, 0.0]], 1.0, dt=0.1)
+    array([[0.6, 0.8],
+           [0.5, 0. ]])
+    """
+    p = as_matrix(positions, "positions", 2)
+    w = as_matrix(waypoints, "waypoints", 2)
+    if w.shape != p.shape:
+        raise InputShapeError(f"waypoints must have shape {p.shape}, got shape {w.shape}")
+    if not (isinstance(dt, int | float) and math.isfinite(dt) and dt > 0):
+        raise PlanningError(f"dt must be finite and > 0, got {dt!r}")
+    vmax = np.broadcast_to(np.asarray(max_speed, dtype=float), (len(p),))
+    d = w - p
+    dist = np.hypot(d[:, 0], d[:, 1])
+    speed = np.minimum(vmax, dist / dt)
+    return d * (speed / np.maximum(dist, 1e-300))[:, None]
+
+
+@dataclass(frozen=True, kw_only=True)
+class NavigationParams:
+    """Parameters of :class:`Navigator`.
+
+    Parameters
+    ----------
+    radius : float
+        Robot radius, metres (> 0).
+    max_speed : float
+        Speed limit, m/s (> 0).
+    dt : float
+        Control step, seconds (> 0).
+    path_margin : float, optional
+        Extra distance the planned paths keep from walls beyond ``radius``
+        (so that avoidance has room to swerve), metres (>= 0).
+    time_horizon, obstacle_time_horizon : float, optional
+        ORCA horizons, seconds (> 0).
+    goal_tolerance : float, optional
+        A robot within this distance of its goal has arrived, metres (> 0).
+    max_neighbors, max_edges : int, optional
+        As :func:`~frontview.world.avoidance.safe_velocities`.
+
+    Examples
+    --------
+    >>> NavigationParams(radius=0.2, max_speed=0.5, dt=0.1)  # doctest: +ELLIPSIS
+    NavigationParams(radius=0.2, max_speed=0.5, dt=0.1, path_margin=0.05, ...)
+    >>> NavigationParams(radius=0.2, max_speed=-0.5, dt=0.1)
+    Traceback (most recent call last):
+    ...
+    frontview.errors.PlanningError: NavigationParams.max_speed must be > 0, got -0.5
+    """
+
+    radius: float
+    max_speed: float
+    dt: float
+    path_margin: float = 0.05
+    time_horizon: float = 2.0
+    obstacle_time_horizon: float = 1.0
+    goal_tolerance: float = 0.01
+    max_neighbors: int = 8
+    max_edges: int = 6
+
+    def __post_init__(self) -> None:
+        for name in ("radius", "max_speed", "dt", "time_horizon", "obstacle_time_horizon",
+                     "goal_tolerance", "path_margin"):
+            value = getattr(self, name)
+            if not isinstance(value, int | float) or isinstance(value, bool):
+                raise TypeError(f"NavigationParams.{name} must be a number, got {value!r}")
+            ok = value >= 0 if name == "path_margin" else value > 0
+            if not (math.isfinite(value) and ok):
+                rel = ">= 0" if name == "path_margin" else "> 0"
+                raise PlanningError(f"NavigationParams.{name} must be {rel}, got {value!r}")
+        for name in ("max_neighbors", "max_edges"):
+            value = getattr(self, name)
+            if not isinstance(value, int) or isinstance(value, bool) or value < 0:
+                raise PlanningError(
+                    f"NavigationParams.{name} must be an integer >= 0, got {value!r}"
+                )
+
+
+class Navigator:
+    """Drives a team to its goals around obstacles without collisions (stateful shell).
+
+    Parameters
+    ----------
+    world : Region
+    params : NavigationParams
+
+    Examples
+    --------
+    >>> room = Region(boundary=[[0, 0], [10, 0], [10, 6], [0, 6]],
+    ...               obstacles=[[[4.5, 2.5], [5.5, 2.5], [5.5, 3.5], [4.5, 3.5]]])
+    >>> nav = Navigator(room, NavigationParams(radius=0.3, max_speed=1.0, dt=0.1))
+    >>> p = np.array([[1.0, 3.0], [9.0, 3.0]])
+    >>> nav.set_goals(p, [[9.0, 3.0], [1.0, 3.0]])
+    >>> for _ in range(200):
+    ...     p = p + nav.step(p) * 0.1
+    >>> bool(nav.arrived(p).all())
+    True
+    """
+
+    def __init__(self, world: Region, params: NavigationParams) -> None:
+        self.world = world
+        self.params = params
+        self.roadmap = Roadmap(world, params.radius + params.path_margin)
+        # where a robot centre may be: a round erosion (the mitred one the roadmap uses is
+        # conservative at corners, and would hide waypoints from robots that are fine)
+        body = shapely.orient_polygons(world.free_space.buffer(-params.radius, quad_segs=8))
+        self._body_edges = ring_edges(body)
+        self.goals = np.zeros((0, 2))
+        self.paths: list[FloatArray] = []
+        self.index = np.zeros(0, dtype=int)
+        self.velocities = np.zeros((0, 2))
+        self._held = np.zeros(0, dtype=int)
+        self._detour = np.zeros(0, dtype=int)
+        self.n_replans = 0
+
+    def __repr__(self) -> str:
+        return f"Navigator(n_robots={len(self.goals)}, roadmap={self.roadmap!r})"
+
+    def set_goals(self, positions: Any, goals: Any) -> None:
+        """Plan paths for the robots whose goal changed (all of them the first time).
+
+        Parameters
+        ----------
+        positions, goals : array_like, shape (M, 2)
+        """
+        p = as_matrix(positions, "positions", 2)
+        g = as_matrix(goals, "goals", 2)
+        if g.shape != p.shape:
+            raise InputShapeError(f"goals must have shape {p.shape}, got shape {g.shape}")
+        m = len(p)
+        if len(self.goals) != m:
+            self.goals = g.copy()
+            self.paths = [p[i][None].copy() for i in range(m)]
+            self.index = np.zeros(m, dtype=int)
+            self.velocities = np.zeros((m, 2))
+            self._held = np.zeros(m, dtype=int)
+            self._detour = np.zeros(m, dtype=int)
+            changed = np.ones(m, dtype=bool)
+        else:
+            changed = np.hypot(*(g - self.goals).T) > self.params.goal_tolerance
+            self.goals = np.where(changed[:, None], g, self.goals)
+        self._plan(p, np.flatnonzero(changed))
+
+    def _plan(self, p: FloatArray, which: np.ndarray) -> None:
+        if not len(which):
+            return
+        paths = self.roadmap.shortest_paths(p[which], self.goals[which])
+        for i, path in zip(which, paths, strict=True):
+            self.paths[i] = path.waypoints if path.found else p[i][None].copy()
+            self.index[i] = 0
+        self.n_replans += len(which)
+
+    def _clear(self, p: FloatArray, q: FloatArray) -> np.ndarray:
+        """Whether a robot centred at p can move straight to q without touching a wall."""
+        return ~segments_cross(p, q, self._body_edges)
+
+    def step(self, positions: Any) -> FloatArray:
+        """Safe velocities for this step; call ``set_goals`` first.
+
+        Parameters
+        ----------
+        positions : array_like, shape (M, 2)
+
+        Returns
+        -------
+        ndarray, shape (M, 2)
+        """
+        p = as_matrix(positions, "positions", 2)
+        m = len(p)
+        if m != len(self.goals):
+            raise PlanningError(f"step got {m} robots but goals were set for {len(self.goals)}")
+        prm = self.params
+        self._advance(p)
+        target = np.array([self.paths[i][self.index[i]] for i in range(m)])
+        hidden = ~self._clear(p, target)
+        if hidden.any():  # pushed out of sight of the path: plan again from here
+            self._plan(p, np.flatnonzero(hidden))
+            self._advance(p)
+            target = np.array([self.paths[i][self.index[i]] for i in range(m)])
+        vp = preferred_velocities(p, target, prm.max_speed, dt=prm.dt)
+        # right-hand rule against deadlocks: a robot that wants to move but has been
+        # held still for a while sidesteps to its right for a while
+        detour = self._detour > 0
+        vp[detour] = vp[detour] @ np.array([[0.0, -1.0], [1.0, 0.0]])
+        v = safe_velocities(
+            p, vp, prm.radius, prm.max_speed, self.world, dt=prm.dt, velocities=self.velocities,
+            time_horizon=prm.time_horizon, obstacle_time_horizon=prm.obstacle_time_horizon,
+            max_neighbors=prm.max_neighbors, max_edges=prm.max_edges,
+        )
+        self.velocities = v
+        wants = np.hypot(*vp.T) > 0.5 * prm.max_speed
+        held = wants & (np.hypot(*v.T) < _STUCK_SPEED * prm.max_speed)
+        self._held = np.where(held, self._held + 1, 0)
+        start = (self._held >= _STUCK_STEPS) & ~detour
+        self._detour = np.where(start, _DETOUR_STEPS, np.maximum(self._detour - 1, 0))
+        self._held[start] = 0
+        return v
+
+    def _advance(self, p: FloatArray) -> None:
+        """Move each robot's waypoint index past reached waypoints and to the farthest clear one."""
+        m = len(p)
+        last = np.array([len(w) - 1 for w in self.paths])
+        for _ in range(_LOOKAHEAD):
+            target = np.array([self.paths[i][self.index[i]] for i in range(m)])
+            at = (np.hypot(*(p - target).T) <= self.params.goal_tolerance) & (self.index < last)
+            if not at.any():
+                break
+            self.index[at] += 1
+        for ahead in range(1, _LOOKAHEAD + 1):
+            nxt = np.minimum(self.index + ahead, last)
+            cand = np.flatnonzero(nxt > self.index)
+            if not len(cand):
+                break
+            q = np.array([self.paths[i][nxt[i]] for i in cand])
+            ok = self._clear(p[cand], q)
+            self.index[cand[ok]] = nxt[cand[ok]]
+
+    def arrived(self, positions: Any) -> np.ndarray:
+        """Whether each robot is within ``goal_tolerance`` of its path's end (goal, or nearest
+        point of it with clearance)."""
+        p = as_matrix(positions, "positions", 2)
+        ends = np.array([w[-1] for w in self.paths]) if self.paths else np.zeros((0, 2))
+        return np.asarray(np.hypot(*(p - ends).T) <= self.params.goal_tolerance)

@@ -1,0 +1,454 @@
+"""Eq. (4) inside the region: the best camera position among free points that see every target.
+
+The unconstrained optimum of :func:`frontview.optimal_positions` is often
+behind an obstacle, inside one, or outside S. The feasible set of a group,
+free points (with an optional clearance for the robot's body) with a line of
+sight to every target of the group, is searched in three vectorised stages:
+
+1. Candidates: a polar grid of spacing ``h`` (default ``sigma / 2``) over the
+   disc of radius ``spec.reach`` around the group's first target, plus the
+   unconstrained optimum. Any point scoring above ``exp(-8)`` lies within
+   ``d_opt + 4 sigma`` of every target, so the disc holds every maximum that
+   matters. Feasibility comes from :class:`~frontview.world.visibility.Viewsheds`
+   of all targets of all groups (one build per call).
+2. Starts: the feasible grid points that are local maxima of eq. (5) on the
+   grid, best first, and the unconstrained optimum when it is feasible.
+3. Refinement: a compass search (eight directions, step halved on failure)
+   that only accepts feasible points, so it slides up to a maximum on the edge
+   of a shadow as well as to a smooth one.
+
+Refined maxima closer than ``h`` merge; a runner-up scoring at least
+``(1 - unique_rtol)`` of the best makes the placement not unique, as in the
+unconstrained :func:`frontview.optimal_position`. A group with no feasible
+point returns the free point nearest to its unconstrained optimum, score 0 and
+``method="infeasible"``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from .._validate import FloatArray, as_points
+from ..errors import InputShapeError
+from ..evaluation import ViewSpec, evaluate
+from ..placement import UNIQUE_RTOL, Placement, PlacementBatch, optimal_positions
+from .region import Region
+from .visibility import Viewsheds
+
+__all__ = ["optimal_position_in", "optimal_positions_in"]
+
+TWO_PI = 2.0 * math.pi
+_MAX_CALLS = 40  # objective calls of one compass search or one slide
+_GOLDEN = math.pi * (3.0 - math.sqrt(5.0))
+_COMPASS = np.stack(
+    [np.cos(np.arange(8) * math.pi / 4), np.sin(np.arange(8) * math.pi / 4)], axis=-1
+)
+
+
+def _as_groups(targets: Any, mask: Any) -> tuple[FloatArray, np.ndarray]:
+    tgt = as_points(targets, "targets", 3)
+    if tgt.ndim != 3 or tgt.shape[1] == 0:
+        raise InputShapeError(
+            f"targets must have shape (B, K, 3) with K >= 1, got shape {tgt.shape}"
+        )
+    if mask is None:
+        return tgt, np.ones(tgt.shape[:2], dtype=bool)
+    m = np.asarray(mask, dtype=bool)
+    if m.shape != tgt.shape[:2]:
+        raise InputShapeError(f"mask must have shape {tgt.shape[:2]}, got shape {m.shape}")
+    if not m.any(axis=1).all():
+        bad = int(np.flatnonzero(~m.any(axis=1))[0])
+        raise InputShapeError(f"mask[{bad}] selects no target; every group needs one")
+    return tgt, m
+
+
+class _Objective:
+    """Eq. (5) of each group on the feasible set; -1 outside it. Points are (B, S, 2)."""
+
+    def __init__(
+        self, world: Region, tgt: FloatArray, mask: np.ndarray, spec: ViewSpec, clearance: float
+    ) -> None:
+        b = tgt.shape[0]
+        first = mask.argmax(axis=1)
+        # padding entries repeat a real target: same views and bearings; the product skips them
+        self.filled = np.where(mask[..., None], tgt, tgt[np.arange(b), first][:, None])
+        self.mask = mask[:, None, :]
+        self.world, self.spec, self.clearance = world, spec, clearance
+        self.viewsheds = Viewsheds(world, self.filled[..., :2].reshape(-1, 2))
+        self.calls = 0
+
+    def __call__(self, p: FloatArray, floor: FloatArray | None = None) -> FloatArray:
+        """Scores of points (B, S, 2); with ``floor`` (B, S), points scoring no more
+        than it are returned as -1 without the (costlier) feasibility test."""
+        self.calls += p.shape[0] * p.shape[1]
+        spec = self.spec
+        e = np.asarray(evaluate(p[:, :, None, :], self.filled[:, None], spec))
+        e = np.where(self.mask, e, 1.0).prod(axis=-1)
+        if spec.fov is not None and spec.fov < TWO_PI:
+            d = self.filled[:, None, :, :2] - p[:, :, None, :]
+            bearings = np.sort(np.arctan2(d[..., 1], d[..., 0]), axis=-1)
+            gaps = np.diff(bearings, axis=-1, append=bearings[..., :1] + TWO_PI)
+            e = np.where(TWO_PI - gaps.max(axis=-1) <= spec.fov + 1e-12, e, 0.0)
+        out = np.full(e.shape, -1.0)
+        test = np.ones(e.shape, dtype=bool) if floor is None else e > floor
+        rows, cols = np.nonzero(test)
+        if rows.size:
+            pts = p[rows, cols]
+            ok = np.asarray(self.world.is_free(pts, clearance=self.clearance), dtype=bool)
+            k = self.filled.shape[1]
+            # the kernel skips re-validating arrays this class built itself
+            which = rows[ok][:, None] * k + np.arange(k)  # (n, K) observer of each pair
+            obs = self.viewsheds.observers
+            dx = (pts[ok][:, 0:1] - obs[which, 0]).ravel()
+            dy = (pts[ok][:, 1:2] - obs[which, 1]).ravel()
+            ok[ok] = self.viewsheds._seen(dx, dy, which.ravel()).reshape(-1, k).all(axis=-1)
+            out[rows[ok], cols[ok]] = e[rows[ok], cols[ok]]
+        return out
+
+
+def _polar_candidates(anchor: FloatArray, spec: ViewSpec, h: float) -> tuple[FloatArray, int]:
+    """Grid points (B, n_r * n_a, 2) on rings of spacing h around each anchor; returns n_a too."""
+    reach = spec.reach
+    radii = np.arange(0.5 * h, reach + 0.5 * h, h)
+    n_a = max(16, math.ceil(TWO_PI * reach / h))
+    ang = TWO_PI * np.arange(n_a) / n_a
+    ring = np.stack([np.cos(ang), np.sin(ang)], axis=-1)  # (n_a, 2)
+    pts = anchor[:, None, None, :] + radii[None, :, None, None] * ring[None, None]
+    return pts.reshape(len(anchor), -1, 2), n_a
+
+
+def _grid_maxima(score: FloatArray, n_a: int) -> np.ndarray:
+    """Feasible points (score >= 0) no worse than their 8 neighbours on the polar grid."""
+    b = score.shape[0]
+    grid = score.reshape(b, -1, n_a)  # (B, n_r, n_a), angles wrap around
+    pad = np.pad(grid, ((0, 0), (1, 1), (0, 0)), constant_values=-np.inf)
+    best = np.full_like(grid, -np.inf)
+    for dr in (-1, 0, 1):
+        rows = pad[:, 1 + dr : 1 + dr + grid.shape[1]]
+        for da in (-1, 0, 1):
+            if dr or da:
+                best = np.maximum(best, np.roll(rows, da, axis=2))
+    return ((grid >= best) & (grid >= 0.0)).reshape(b, -1)
+
+
+def _best_move(
+    objective: _Objective, p: FloatArray, val: FloatArray, trial: FloatArray, active: np.ndarray
+) -> tuple[FloatArray, FloatArray, np.ndarray, np.ndarray]:
+    """Evaluate trials (B, S, T, 2) in one call; move active starts to their best better trial."""
+    b, s, t, _ = trial.shape
+    floor = np.where(active, val, np.inf)
+    tv = objective(trial.reshape(b, s * t, 2), np.repeat(floor, t, axis=1)).reshape(b, s, t)
+    j = tv.argmax(axis=-1)
+    gain = np.take_along_axis(tv, j[..., None], axis=-1)[..., 0]
+    move = active & (gain > val)
+    best = np.take_along_axis(trial, j[..., None, None], axis=2)[:, :, 0]
+    return np.where(move[..., None], best, p), np.where(move, gain, val), move, j
+
+
+def _compass_search(
+    objective: _Objective, p: FloatArray, val: FloatArray, h: float, xtol: float,
+    max_calls: int = _MAX_CALLS,
+) -> tuple[FloatArray, FloatArray, int, np.ndarray]:
+    """Climb every start (B, S, 2) within the feasible set.
+
+    Each call tries 16 directions at three step lengths (``step``, ``step/4``,
+    ``step/16``): the objective costs little per point and much per call. The
+    directions turn by the golden angle every iteration so that, over
+    iterations, they are dense. Along a slanted edge of the feasible set it
+    zigzags with small gains; ``max_calls`` bounds that, and
+    :func:`_slide_along_edges` finishes the job. Returns points, values, calls,
+    converged flags.
+    """
+    scales = np.array([1.0, 0.25, 0.0625])
+    step = np.where(val >= 0.0, 0.5 * h, 0.0)
+    calls = 0
+    while calls < max_calls:
+        active = step > xtol
+        if not active.any():
+            break
+        turn = calls * _GOLDEN
+        ang = turn + np.arange(16) * (TWO_PI / 16)
+        ring = np.stack([np.cos(ang), np.sin(ang)], axis=-1)
+        dirs = (scales[:, None, None] * ring).reshape(-1, 2)
+        trial = p[:, :, None, :] + step[..., None, None] * dirs  # (B, S, 48, 2)
+        p, val, move, j = _best_move(objective, p, val, trial, active)
+        calls += 1
+        used = scales[j // 16] * step
+        step = np.where(move, np.minimum(4.0 * used, h), step * scales[-1] * 0.25)
+    return p, val, calls, ~(step > xtol)
+
+
+def _slide_along_edges(
+    objective: _Objective, p: FloatArray, val: FloatArray, h: float, xtol: float
+) -> tuple[FloatArray, FloatArray, int]:
+    """Move points that stalled next to the feasible set's edge along that edge.
+
+    A compass search stalls near a maximum on a slanted edge (a shadow's side,
+    a wall): the directions that gain and stay feasible form a wedge narrower
+    than its spacing. Locally the edge is a line; it crosses a small circle
+    around the point twice, and locating the two feasible-to-infeasible
+    transitions on that circle gives two points of it. A 1-D search along the
+    line they span then reaches the maximum on the edge.
+    """
+    b, s, _ = p.shape
+    r0 = h / 8.0
+    n_dir = 64
+    ang = TWO_PI * np.arange(n_dir) / n_dir
+    ring = p[:, :, None, :] + r0 * np.stack([np.cos(ang), np.sin(ang)], axis=-1)
+    f = objective(ring.reshape(b, s * n_dir, 2)).reshape(b, s, n_dir) >= 0.0
+    calls = 1
+    near = (val >= 0.0) & f.any(axis=-1) & ~f.all(axis=-1)
+    if not near.any():
+        return p, val, calls
+    nxt = np.roll(f, -1, axis=-1)
+    i1 = np.argmax(f & ~nxt, axis=-1)  # feasible, then infeasible counter-clockwise
+    i2 = (np.argmax(~f & nxt, axis=-1) + 1) % n_dir  # feasible, after an infeasible one
+    lo = np.stack([ang[i1], ang[i2]], axis=-1)  # (B, S, 2): feasible bearings
+    width = np.array([1.0, -1.0]) * (TWO_PI / n_dir)  # towards the infeasible neighbour
+    frac = np.arange(1, 33) / 32.0
+    for _ in range(3):  # each round narrows the bracket 32-fold
+        bear = lo[..., None] + width[:, None] * frac  # (B, S, 2, 32)
+        q = p[:, :, None, None, :] + r0 * np.stack([np.cos(bear), np.sin(bear)], axis=-1)
+        ok = objective(q.reshape(b, s * 64, 2)).reshape(b, s, 2, 32) >= 0.0
+        calls += 1
+        # the last feasible sample before the first infeasible one
+        first_bad = np.where(ok.all(-1), 32, np.argmin(ok, axis=-1))
+        lo = lo + width * np.where(first_bad > 0, frac[np.maximum(first_bad - 1, 0)], 0.0)
+        width = width / 32.0
+    edge = p[:, :, None, :] + r0 * np.stack([np.cos(lo), np.sin(lo)], axis=-1)  # (B, S, 2, 2)
+    u = edge[:, :, 1] - edge[:, :, 0]
+    u /= np.maximum(np.linalg.norm(u, axis=-1, keepdims=True), 1e-300)
+    # start from the chord point nearest p: on the edge, between two feasible points
+    start = edge[:, :, 0] + ((p - edge[:, :, 0]) * u).sum(-1, keepdims=True) * u
+    cur = np.where(near[..., None], start, p)
+    cval = objective(cur)
+    calls += 1
+    ok_start = near & (cval >= 0.0)
+    cval = np.where(ok_start, cval, -1.0)
+    span = np.where(ok_start, 2.0 * h, 0.0)
+    offsets = np.linspace(-1.0, 1.0, 33)
+    while (span > xtol).any() and calls < _MAX_CALLS:
+        trial = cur[:, :, None, :] + (span[..., None] * offsets)[..., None] * u[:, :, None, :]
+        cur, cval, moved, j = _best_move(objective, cur, cval, trial, span > xtol)
+        calls += 1
+        at_end = moved & ((j == 0) | (j == len(offsets) - 1))
+        span = np.where(at_end, span, span / 8.0)  # keep the span while still climbing off its end
+    better = ok_start & (cval > val)
+    return np.where(better[..., None], cur, p), np.where(better, cval, val), calls
+
+
+def _solve_in(
+    world: Region,
+    tgt: FloatArray,
+    mask: np.ndarray,
+    spec: ViewSpec,
+    *,
+    clearance: float,
+    unique_rtol: float,
+    spacing: float | None,
+    n_starts: int,
+    xtol: float | None,
+) -> dict[str, Any]:
+    if not 0 <= unique_rtol < 1:
+        raise ValueError(f"unique_rtol must be in [0, 1), got {unique_rtol!r}")
+    if not clearance >= 0 or not math.isfinite(clearance):
+        raise ValueError(f"clearance must be a finite number >= 0, got {clearance!r}")
+    if spacing is not None and not (spacing > 0 and math.isfinite(spacing)):
+        raise ValueError(f"spacing must be a finite number > 0, got {spacing!r}")
+    if not isinstance(n_starts, int) or n_starts < 1:
+        raise ValueError(f"n_starts must be an integer >= 1, got {n_starts!r}")
+    h = spec.sigma / 2.0 if spacing is None else float(spacing)
+    tol = 1e-7 * spec.d_opt if xtol is None else float(xtol)
+    b = tgt.shape[0]
+    rows = np.arange(b)
+    objective = _Objective(world, tgt, mask, spec, clearance)
+    free_pos = optimal_positions(tgt, spec, mask=mask).positions  # (B, 2)
+    anchor = tgt[rows, mask.argmax(axis=1), :2]
+    cand, n_a = _polar_candidates(anchor, spec, h)
+    cval = objective(cand)
+    peaks = np.where(_grid_maxima(cval, n_a), cval, -np.inf)
+    n_grid = min(n_starts, peaks.shape[1])
+    top = np.argsort(-peaks, axis=1, kind="stable")[:, :n_grid]
+    grid_starts = np.take_along_axis(cand, top[..., None], axis=1)
+    # fewer grid maxima than n_starts: the rest are padding, marked infeasible
+    is_peak = np.isfinite(np.take_along_axis(peaks, top, axis=1))
+    grid_val = np.where(is_peak, np.take_along_axis(cval, top, axis=1), -1.0)
+    starts = np.concatenate([free_pos[:, None], grid_starts], axis=1)
+    sval = np.concatenate([objective(free_pos[:, None]), grid_val], axis=1)
+    pts, val, nit, done = _compass_search(objective, starts, sval, h, tol)
+    # a slide along an edge ends at the best point of a line; a second, short climb
+    # makes it a local maximum in the plane (it may leave the edge again)
+    pts, val, n_slide = _slide_along_edges(objective, pts, val, h, tol)
+    pts, val, n_climb, done = _compass_search(objective, pts, val, h / 8.0, tol, max_calls=20)
+    nit += n_slide + n_climb
+    # merge maxima closer than the grid spacing, best first
+    valid = val >= 0.0
+    order = np.argsort(-np.where(valid, val, -np.inf), axis=1, kind="stable")
+    pts = np.take_along_axis(pts, order[..., None], axis=1)
+    val = np.take_along_axis(val, order, axis=1)
+    valid = np.take_along_axis(valid, order, axis=1)
+    done = np.take_along_axis(done, order, axis=1)
+    s = pts.shape[1]
+    near = np.linalg.norm(pts[:, :, None] - pts[:, None], axis=-1) <= h
+    earlier = np.tril(np.ones((s, s), dtype=bool), -1)
+    first = valid & ~(near & earlier & valid[:, None, :]).any(axis=-1)
+    feasible = valid[:, 0]
+    ranked = np.where(first, val, -1.0)
+    runner = np.clip(np.sort(ranked, axis=1)[:, -2] if s > 1 else np.zeros(b), 0.0, None)
+    best = np.where(feasible[:, None], pts[:, 0], world.nearest_free(free_pos, clearance=clearance))
+    score = np.where(feasible, val[:, 0], 0.0)
+    unique = feasible & (runner < (1.0 - unique_rtol) * score)
+    return {
+        "positions": best,
+        "scores": score,
+        "unique": unique,
+        "runner_up": runner,
+        "n_maxima": first.sum(axis=1),
+        "converged": done[rows, 0] | ~feasible,
+        "feasible": feasible,
+        "nit": nit,
+        "nfev": objective.calls,
+        "points": pts,
+        "point_scores": val,
+        "first": first,
+        "unconstrained": free_pos,
+    }
+
+
+def optimal_positions_in(
+    world: Region,
+    targets: Any,
+    spec: ViewSpec,
+    *,
+    mask: Any = None,
+    clearance: float = 0.0,
+    unique_rtol: float = UNIQUE_RTOL,
+    spacing: float | None = None,
+    n_starts: int = 6,
+    xtol: float | None = None,
+) -> PlacementBatch:
+    """Place one camera for each of B target groups, inside the region and in view of its group.
+
+    Parameters
+    ----------
+    world : Region
+    targets : array_like, shape (B, K, 3)
+        B groups of up to K target poses; pad short groups and mark real entries in ``mask``.
+    spec : ViewSpec
+    mask : array_like of bool, shape (B, K), optional
+        True for real targets. Default: all real.
+    clearance : float, optional
+        Minimum distance from the camera position to walls and obstacles (the
+        robot's radius), metres.
+    unique_rtol : float, optional
+        Relative tolerance of the uniqueness test (see :data:`frontview.placement.UNIQUE_RTOL`).
+    spacing : float, optional
+        Candidate grid spacing; default ``spec.sigma / 2``. Feasible pockets
+        narrower than this may be missed.
+    n_starts : int, optional
+        Grid maxima refined per group (plus the unconstrained optimum).
+    xtol : float, optional
+        Final compass step; default ``1e-7 * d_opt``.
+
+    Returns
+    -------
+    PlacementBatch
+        As :func:`frontview.optimal_positions`; ``extra["feasible"]`` (B,) says
+        which groups have a feasible point (the others score 0) and
+        ``extra["unconstrained"]`` holds the unconstrained optima.
+
+    Examples
+    --------
+    A wall between the target and its unconstrained optimum (0, 2):
+
+    >>> from frontview import ViewSpec
+    >>> room = Region(boundary=[[-5, -5], [5, -5], [5, 5], [-5, 5]],
+    ...               obstacles=[[[-0.5, 0.8], [0.5, 0.8], [0.5, 1.2], [-0.5, 1.2]]])
+    >>> batch = optimal_positions_in(room, [[[0.0, 0.0, np.pi / 2]], [[3.0, -3.0, 0.0]]],
+    ...                              ViewSpec(2.0, 0.4))
+    >>> batch.scores.round(4), batch.unique
+    (array([0.924, 1.   ]), array([False,  True]))
+    """
+    tgt, m = _as_groups(targets, mask)
+    out = _solve_in(
+        world, tgt, m, spec, clearance=clearance, unique_rtol=unique_rtol,
+        spacing=spacing, n_starts=n_starts, xtol=xtol,
+    )
+    return PlacementBatch(
+        positions=out["positions"],
+        scores=out["scores"],
+        unique=out["unique"],
+        runner_up_scores=out["runner_up"],
+        n_maxima=out["n_maxima"],
+        n_iterations=int(out["nit"]),
+        converged=out["converged"],
+        extra={"feasible": out["feasible"], "unconstrained": out["unconstrained"]},
+    )
+
+
+def optimal_position_in(
+    world: Region,
+    targets: Any,
+    spec: ViewSpec,
+    *,
+    clearance: float = 0.0,
+    unique_rtol: float = UNIQUE_RTOL,
+    spacing: float | None = None,
+    n_starts: int = 6,
+    xtol: float | None = None,
+) -> Placement:
+    """The best free position that sees all ``targets``, eqs. (4)-(5) restricted to the region.
+
+    Parameters
+    ----------
+    world : Region
+    targets : array_like, shape (K, 3) or (3,)
+    spec : ViewSpec
+    clearance, unique_rtol, spacing, n_starts, xtol
+        As :func:`optimal_positions_in`.
+
+    Returns
+    -------
+    Placement
+        ``method`` is ``"visible-search"``, or ``"infeasible"`` when no free
+        point sees every target (then ``score`` is 0 and ``position`` the free
+        point nearest to the unconstrained optimum).
+
+    Examples
+    --------
+    The wall hides the unconstrained optimum (0, 2); the best visible points
+    are the two ends of the shadow's edge at distance ``d_opt``, where
+    ``E = 0.5 (1 + 0.8 / sqrt(0.89))``:
+
+    >>> from frontview import ViewSpec
+    >>> room = Region(boundary=[[-5, -5], [5, -5], [5, 5], [-5, 5]],
+    ...               obstacles=[[[-0.5, 0.8], [0.5, 0.8], [0.5, 1.2], [-0.5, 1.2]]])
+    >>> p = optimal_position_in(room, [0.0, 0.0, np.pi / 2], ViewSpec(2.0, 0.4))
+    >>> round(p.score, 6), p.unique, np.abs(p.position).round(4)
+    (0.923999, False, array([1.06 , 1.696]))
+    """
+    tgt = as_points(targets, "targets", 3)
+    if tgt.ndim == 1:
+        tgt = tgt[None]
+    if tgt.ndim != 2 or tgt.shape[0] == 0:
+        raise InputShapeError(f"targets must have shape (K, 3) with K >= 1, got shape {tgt.shape}")
+    out = _solve_in(
+        world, tgt[None], np.ones((1, len(tgt)), dtype=bool), spec, clearance=clearance,
+        unique_rtol=unique_rtol, spacing=spacing, n_starts=n_starts, xtol=xtol,
+    )
+    keep = out["first"][0]
+    feasible = bool(out["feasible"][0])
+    return Placement(
+        position=out["positions"][0],
+        score=float(out["scores"][0]),
+        unique=bool(out["unique"][0]),
+        maxima=out["points"][0][keep],
+        maxima_scores=out["point_scores"][0][keep],
+        n_iterations=int(out["nit"]),
+        n_evaluations=int(out["nfev"]),
+        converged=bool(out["converged"][0]),
+        method="visible-search" if feasible else "infeasible",
+    )

@@ -1,0 +1,236 @@
+"""Shortest collision-free paths: a visibility graph of the free space shrunk by the robot's size.
+
+A disc robot of radius ``r`` can be treated as a point in the free space
+eroded by ``r`` (its configuration space). There, a shortest path is a
+polyline that bends only at reflex corners (corners where the free space is
+locally non-convex, i.e. the obstacles' convex corners), so the graph has one
+node per reflex corner and an edge between every pair that see each other.
+The erosion uses mitred joins: obstacle corners stay corners (a rounded
+erosion would add many nodes), at the cost of a small detour around sharp
+corners. Shortest paths come from :func:`scipy.sparse.csgraph.dijkstra`, all
+robots of a team in one call.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import shapely
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import dijkstra
+
+from .._validate import FloatArray, as_points
+from ..errors import PlanningError
+from ._geometry import polygon_parts, ring_edges, segments_cross
+from .region import Region
+
+__all__ = ["Path", "Roadmap"]
+
+_ZERO_LENGTH = 1e-12  # csgraph reads an explicit 0 weight as "no edge"
+
+
+@dataclass(frozen=True, repr=False)
+class Path:
+    """A collision-free polyline from a start to a goal.
+
+    Attributes
+    ----------
+    waypoints : ndarray, shape (n, 2)
+        From the start (first) to the goal (last). When the start or goal was
+        closer to a wall than the roadmap's clearance, the second (or last)
+        point is its nearest point at that clearance.
+    length : float
+        Total length, metres; ``inf`` if no path was found.
+    found : bool
+        False when the goal is in a part of S the start cannot reach (then
+        ``waypoints`` holds only the start).
+    """
+
+    waypoints: FloatArray
+    length: float
+    found: bool
+
+    def __repr__(self) -> str:
+        return (
+            f"Path(n_waypoints={len(self.waypoints)}, length={self.length:.6g}, "
+            f"found={self.found})"
+        )
+
+
+class Roadmap:
+    """Visibility graph of a region for disc robots of a given clearance.
+
+    Parameters
+    ----------
+    world : Region
+    clearance : float
+        Distance the path keeps from every wall and obstacle (the robot's
+        radius plus a margin), metres.
+
+    Attributes
+    ----------
+    nodes : ndarray, shape (V, 2)
+        Reflex corners of the shrunk free space.
+    space : shapely geometry
+        The free space shrunk by ``clearance``.
+
+    Examples
+    --------
+    A 1 m pillar between start and goal; robots keep 0.5 m from it:
+
+    >>> room = Region(boundary=[[0, 0], [10, 0], [10, 6], [0, 6]],
+    ...               obstacles=[[[4.5, 2.5], [5.5, 2.5], [5.5, 3.5], [4.5, 3.5]]])
+    >>> roadmap = Roadmap(room, 0.5)
+    >>> len(roadmap.nodes)
+    4
+    >>> path = roadmap.shortest_path([1.0, 2.5], [9.0, 3.0])
+    >>> path.waypoints.round(3).tolist()
+    [[1.0, 2.5], [4.0, 2.0], [6.0, 2.0], [9.0, 3.0]]
+    >>> round(path.length, 6)  # sqrt(3^2 + 0.5^2) + 2 + sqrt(3^2 + 1^2)
+    8.203659
+    """
+
+    def __init__(self, world: Region, clearance: float) -> None:
+        if not isinstance(clearance, int | float) or not math.isfinite(clearance) or clearance < 0:
+            raise PlanningError(
+                f"Roadmap.clearance must be a finite number >= 0, got {clearance!r}"
+            )
+        space = world.eroded(float(clearance))
+        if space.is_empty:
+            raise PlanningError(
+                f"Roadmap.clearance {clearance!r} leaves no room: "
+                "no point of S is that far from the walls"
+            )
+        self.world = world
+        self.clearance = float(clearance)
+        self.space = space
+        self._edges = ring_edges(space)
+        self.nodes = _reflex_corners(space)
+        v = len(self.nodes)
+        i, j = np.triu_indices(v, 1)
+        seen = self._visible(self.nodes[i], self.nodes[j])
+        i, j = i[seen], j[seen]
+        w = np.hypot(*(self.nodes[i] - self.nodes[j]).T) + _ZERO_LENGTH
+        self._pairs = (np.concatenate([i, j]), np.concatenate([j, i]), np.concatenate([w, w]))
+
+    def __repr__(self) -> str:
+        return (
+            f"Roadmap(clearance={self.clearance:g}, n_nodes={len(self.nodes)}, "
+            f"n_links={len(self._pairs[0]) // 2})"
+        )
+
+    @property
+    def n_links(self) -> int:
+        """Number of node pairs that see each other."""
+        return len(self._pairs[0]) // 2
+
+    def _visible(self, p: FloatArray, q: FloatArray) -> np.ndarray:
+        """Whether segments p -> q lie in the shrunk free space (both ends assumed in it).
+
+        The numpy crossing test rejects most blocked pairs; the rest, which can
+        touch corners exactly (paths run along walls and through corners), get
+        shapely's exact ``covers``.
+        """
+        out = ~segments_cross(p, q, self._edges)
+        if out.any():
+            same = np.all(p[out] == q[out], axis=1)
+            lines = shapely.linestrings(np.stack([p[out], q[out]], axis=1))
+            ok = shapely.covers(self.space, lines)
+            if same.any():
+                ok[same] = shapely.intersects_xy(self.space, p[out][same, 0], p[out][same, 1])
+            out[out] = ok
+        return out
+
+    def shortest_path(self, start: Any, goal: Any) -> Path:
+        """The shortest path from ``start`` to ``goal`` (each shape (2,)); as ``shortest_paths``."""
+        s = as_points(start, "start", 2)
+        g = as_points(goal, "goal", 2)
+        if s.shape != (2,) or g.shape != (2,):
+            raise PlanningError(f"start and goal must have shape (2,), got {s.shape} and {g.shape}")
+        return self.shortest_paths(s[None], g[None])[0]
+
+    def shortest_paths(self, starts: Any, goals: Any) -> list[Path]:
+        """Shortest paths for M robots at once, one Dijkstra run over one graph.
+
+        Parameters
+        ----------
+        starts, goals : array_like, shape (M, 2)
+
+        Returns
+        -------
+        list of Path, length M
+        """
+        s0 = as_points(starts, "starts", 2)
+        g0 = as_points(goals, "goals", 2)
+        if s0.ndim != 2 or g0.shape != s0.shape:
+            raise PlanningError(
+                f"starts and goals must both have shape (M, 2), got {s0.shape} and {g0.shape}"
+            )
+        m, v = len(s0), len(self.nodes)
+        if m == 0:
+            return []
+        # points too close to a wall join the graph at their nearest point with clearance
+        s = self.world.nearest_free(s0, clearance=self.clearance)
+        g = self.world.nearest_free(g0, clearance=self.clearance)
+        rows, cols, wts = [self._pairs[0]], [self._pairs[1]], [self._pairs[2]]
+        if v:
+            si, ni = np.repeat(np.arange(m), v), np.tile(np.arange(v), m)
+            seen = self._visible(s[si], self.nodes[ni])
+            rows.append(v + si[seen])
+            cols.append(ni[seen])
+            wts.append(np.hypot(*(s[si[seen]] - self.nodes[ni[seen]]).T))
+            seen = self._visible(self.nodes[ni], g[si])
+            rows.append(ni[seen])
+            cols.append(v + m + si[seen])
+            wts.append(np.hypot(*(self.nodes[ni[seen]] - g[si[seen]]).T))
+        direct = self._visible(s, g)
+        rows.append(v + np.flatnonzero(direct))
+        cols.append(v + m + np.flatnonzero(direct))
+        wts.append(np.hypot(*(s[direct] - g[direct]).T))
+        # starts only leave and goals only receive, so robot i's path cannot pass
+        # through another robot's start or goal
+        n = v + 2 * m
+        graph = coo_matrix(
+            (np.concatenate(wts) + _ZERO_LENGTH, (np.concatenate(rows), np.concatenate(cols))),
+            shape=(n, n),
+        ).tocsr()
+        dist, pred = dijkstra(
+            graph, directed=True, indices=v + np.arange(m), return_predecessors=True
+        )
+        paths = []
+        for i in range(m):
+            goal_node = v + m + i
+            if not np.isfinite(dist[i, goal_node]):
+                paths.append(Path(s0[i][None].copy(), math.inf, False))
+                continue
+            chain = [goal_node]
+            while chain[-1] != v + i:
+                chain.append(int(pred[i, chain[-1]]))
+            chain.reverse()
+            pts = np.concatenate([s[None, i], self.nodes[[c for c in chain[1:-1]]], g[None, i]])
+            if not np.array_equal(s[i], s0[i]):
+                pts = np.concatenate([s0[None, i], pts])
+            keep = np.ones(len(pts), dtype=bool)
+            keep[1:] = np.any(pts[1:] != pts[:-1], axis=1)
+            pts = pts[keep]
+            length = float(np.hypot(*np.diff(pts, axis=0).T).sum())
+            paths.append(Path(pts, length, True))
+        return paths
+
+
+def _reflex_corners(space: Any) -> FloatArray:
+    """Vertices where the free space turns right (it is on the left of its oriented rings)."""
+    rings = shapely.get_rings(polygon_parts(space))
+    out = []
+    for ring in rings:
+        c = np.asarray(ring.coords)[:-1]
+        if len(c) < 3:
+            continue
+        e_in = c - np.roll(c, 1, axis=0)
+        e_out = np.roll(c, -1, axis=0) - c
+        turn = e_in[:, 0] * e_out[:, 1] - e_in[:, 1] * e_out[:, 0]
+        out.append(c[turn < 0.0])
+    return np.concatenate(out) if out else np.zeros((0, 2))
