@@ -2,27 +2,17 @@
 
 from __future__ import annotations
 
-import difflib
-from typing import Any, TypeVar
+from typing import Any
 
+from .._registry import Registry
 from .base import MotionModel
 
 __all__ = ["MOTION_MODELS", "make_motion", "register_motion"]
 
-MOTION_MODELS: dict[str, type[MotionModel]] = {}
-"""Registered motion-model classes by :attr:`MotionModel.name`."""
+MOTION_MODELS: Registry[MotionModel] = Registry("target motion")
+"""Registered MotionModel classes by their ``name``."""
 
-M = TypeVar("M", bound=type[MotionModel])
-
-
-def register_motion(cls: M) -> M:
-    """Class decorator: add a :class:`MotionModel` subclass to :data:`MOTION_MODELS`."""
-    if not cls.name:
-        raise ValueError(f"{cls.__name__} needs a non-empty class attribute 'name'")
-    if cls.name in MOTION_MODELS and MOTION_MODELS[cls.name] is not cls:
-        raise ValueError(f"a motion model named {cls.name!r} is already registered")
-    MOTION_MODELS[cls.name] = cls
-    return cls
+register_motion = MOTION_MODELS.register
 
 
 def make_motion(kind: str, **params: Any) -> MotionModel:
@@ -37,10 +27,4 @@ def make_motion(kind: str, **params: Any) -> MotionModel:
     ...
     ValueError: unknown target motion 'constant_speed'; did you mean 'constant_velocity'? ...
     """
-    if kind not in MOTION_MODELS:
-        close = difflib.get_close_matches(kind, MOTION_MODELS, n=1)
-        hint = f"; did you mean {close[0]!r}?" if close else ""
-        raise ValueError(
-            f"unknown target motion {kind!r}{hint} (choose from {', '.join(sorted(MOTION_MODELS))})"
-        )
-    return MOTION_MODELS[kind](**params)
+    return MOTION_MODELS.make(kind, **params)
