@@ -1,0 +1,149 @@
+"""The two perception roles the simulator calls, their bases and registries.
+
+* A **target estimator** turns the true target poses into what the team
+  believes (step 1 of the paper's algorithm): ``estimate(t, true_targets, rng)``
+  returns ``(K, 3)`` poses. ``observe_from(robots)`` tells it where the
+  observing robots are before each call.
+* A **localizer** turns the true robot poses into the robots' own estimates
+  each step: ``update(t, true_poses, rng)`` returns ``(M, 3)`` poses.
+
+Each has a ``"perfect"`` implementation (the paper's simulations) and an
+estimated one (``"kalman"``, ``"beacon"``), registered under the names scenario
+files use; :func:`make_target_estimator` and :func:`make_localizer` build one by
+name.
+"""
+
+from __future__ import annotations
+
+import difflib
+from abc import ABC, abstractmethod
+from collections.abc import Callable
+from typing import Any, ClassVar, TypeVar
+
+import numpy as np
+
+from .._validate import FloatArray
+
+__all__ = [
+    "LOCALIZERS",
+    "TARGET_ESTIMATORS",
+    "LocalizerBase",
+    "TargetEstimatorBase",
+    "make_localizer",
+    "make_target_estimator",
+    "register_localizer",
+    "register_target_estimator",
+]
+
+
+class TargetEstimatorBase(ABC):
+    """What the simulator needs from a target estimator."""
+
+    name: ClassVar[str] = ""
+
+    def observe_from(  # noqa: B027 (optional hook: estimators that observe nothing skip it)
+        self, robots: Any, *, believed: Any = None, visible: Any = None, pose_sigma: Any = None
+    ) -> None:
+        """Set the observing robots for the next :meth:`estimate` (default: ignored).
+
+        Parameters
+        ----------
+        robots : array_like, shape (M, >=3)
+            True ``(x, y, sensor_direction)`` of the observing robots.
+        believed : array_like, shape (M, >=3), optional
+            The robots' own estimates of those poses (detections are placed in
+            the world with these); default: the true poses.
+        visible : array_like of bool, shape (M, K), optional
+            Line-of-sight mask from a world model; default: all clear.
+        pose_sigma : float or array_like, shape (M,), optional
+            Position standard deviation of the believed poses, metres (for
+            example from the localizer); it widens each robot's detections.
+        """
+
+    @abstractmethod
+    def estimate(self, t: float, true_targets: Any, rng: np.random.Generator) -> FloatArray:
+        """Estimated target poses ``(K, 3)`` at time ``t``."""
+
+    @abstractmethod
+    def reset(self) -> None:
+        """Forget all tracks."""
+
+
+class LocalizerBase(ABC):
+    """What the simulator needs from a robot localizer."""
+
+    name: ClassVar[str] = ""
+
+    @abstractmethod
+    def update(self, t: float, true_poses: Any, rng: np.random.Generator) -> FloatArray:
+        """Estimated robot poses ``(M, 3)`` at time ``t``."""
+
+    @abstractmethod
+    def reset(self) -> None:
+        """Forget all state."""
+
+
+TARGET_ESTIMATORS: dict[str, type[TargetEstimatorBase]] = {}
+LOCALIZERS: dict[str, type[LocalizerBase]] = {}
+
+_T = TypeVar("_T", bound=type)
+
+
+def _register(table: dict[str, Any], name: str) -> Callable[[_T], _T]:
+    def deco(cls: _T) -> _T:
+        if name in table and table[name] is not cls:
+            raise ValueError(f"{name!r} is already registered to {table[name].__name__}")
+        table[name] = cls
+        cls.name = name  # type: ignore[attr-defined]
+        return cls
+
+    return deco
+
+
+def register_target_estimator(name: str) -> Callable[[_T], _T]:
+    """Class decorator: register a :class:`TargetEstimatorBase` under ``name``."""
+    return _register(TARGET_ESTIMATORS, name)
+
+
+def register_localizer(name: str) -> Callable[[_T], _T]:
+    """Class decorator: register a :class:`LocalizerBase` under ``name``."""
+    return _register(LOCALIZERS, name)
+
+
+def _lookup(table: dict[str, Any], kind: str, name: str) -> Any:
+    # importing the implementations fills the tables
+    from . import estimator, localizer  # noqa: F401
+
+    if name not in table:
+        near = difflib.get_close_matches(str(name), table, n=1)
+        hint = f"; did you mean {near[0]!r}?" if near else ""
+        raise ValueError(f"unknown {kind} {name!r}: choose one of {sorted(table)}{hint}")
+    return table[name]
+
+
+def make_target_estimator(name: str, **kwargs: Any) -> TargetEstimatorBase:
+    """Build the target estimator registered as ``name`` (``"perfect"``, ``"kalman"``).
+
+    Examples
+    --------
+    >>> make_target_estimator("perfect").name
+    'perfect'
+    >>> make_target_estimator("kalmann")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: unknown target estimator 'kalmann': ...; did you mean 'kalman'?
+    """
+    cls = _lookup(TARGET_ESTIMATORS, "target estimator", name)
+    return cls(**kwargs)
+
+
+def make_localizer(name: str, **kwargs: Any) -> LocalizerBase:
+    """Build the localizer registered as ``name`` (``"perfect"``, ``"beacon"``).
+
+    Examples
+    --------
+    >>> make_localizer("beacon", beacons=[[0.0, 0.0], [3.0, 0.0]]).name
+    'beacon'
+    """
+    cls = _lookup(LOCALIZERS, "localizer", name)
+    return cls(**kwargs)
