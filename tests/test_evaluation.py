@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from frontview import (
@@ -158,6 +158,9 @@ def test_e_in_unit_interval(cx, cy, tx, ty, phi):
 
 @given(coord, coord, coord, coord, angle, angle, coord, coord)
 def test_rigid_motion_invariance(cx, cy, tx, ty, phi, rot, sx, sy):
+    # E jumps to 0 on the target (eq. 2 is undefined there): a camera closer to its target
+    # than the rounding of the moved coordinates (about 1e-14 m at 20 m) may land on it
+    assume(math.hypot(cx - tx, cy - ty) > 1e-9)
     c, s = math.cos(rot), math.sin(rot)
 
     def move(x, y):

@@ -121,6 +121,29 @@ def test_batched_matches_single():
     assert len(batch) == 20 and batch.converged.all()
 
 
+@pytest.mark.parametrize(
+    "spec", [SPEC, ViewSpec(2.0, 0.4, fov=math.radians(70)), ViewSpec(1.0, 0.3, max_range=1.4)]
+)
+def test_padded_groups_equal_unpadded(spec):
+    # the planner places groups of 3 and 4 targets in one call, padded with copies of each
+    # group's first target: padding must change nothing (seeds of padding are not climbed,
+    # the fov test ignores it); the reference is one unpadded call per group size
+    rng = np.random.default_rng(7)
+    groups = np.concatenate([rng.uniform(-1.5, 1.5, (40, 4, 2)),
+                             rng.normal(math.pi / 2, 0.6, (40, 4, 1))], axis=-1)
+    sizes = np.array([3, 4] * 20)
+    mask = np.arange(4) < sizes[:, None]
+    padded = np.where(mask[..., None], groups, groups[:, :1])
+    batch = optimal_positions(padded, spec, mask=mask)
+    for size in (3, 4):
+        rows = np.flatnonzero(sizes == size)
+        ref = optimal_positions(groups[rows, :size], spec)
+        np.testing.assert_allclose(batch.scores[rows], ref.scores, rtol=1e-9, atol=1e-15)
+        np.testing.assert_allclose(batch.positions[rows], ref.positions, atol=1e-7)
+        np.testing.assert_array_equal(batch.unique[rows], ref.unique)
+        np.testing.assert_array_equal(batch.n_maxima[rows], ref.n_maxima)
+
+
 def test_batched_single_target_groups_score_one():
     groups = np.array([[[0, 0, 0.3], [9, 9, 9]], [[1, 2, -1.0], [9, 9, 9]]])
     batch = optimal_positions(groups, SPEC, mask=[[True, False], [True, False]])

@@ -26,9 +26,9 @@ from .evaluation import (
     evaluate_gradient,
     fits_in_fov,
 )
+from .metrics import Metrics, compute_metrics
 from .optics import field_of_view, focal_length_px, image_fraction, optimal_distance
 from .placement import Placement, PlacementBatch, optimal_position, optimal_positions
-from .metrics import Metrics, compute_metrics
 from .scenario import Scenario, load_scenario, simulate
 from .scheduling import Plan, Planner, group_targets
 from .sim import SimConfig, Simulator, Trace
@@ -36,8 +36,8 @@ from .sim import SimConfig, Simulator, Trace
 __all__ = [
     "FrontviewError",
     "InputShapeError",
-    "NonFiniteError",
     "Metrics",
+    "NonFiniteError",
     "Placement",
     "PlacementBatch",
     "Plan",

@@ -17,7 +17,7 @@ from .errors import FrontviewError
 
 __all__ = ["main"]
 
-COMMANDS = ("field", "plan", "run", "scenarios", "demo", "bench")
+COMMANDS = ("field", "plan", "run", "scenarios", "demo", "bench", "compare", "sweep")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -203,41 +203,74 @@ def evaluate(cameras: Any, targets: Any, spec: ViewSpec) -> float | FloatArray:
     return scalar_or_array(_evaluate_pairs(cam, tgt, spec))
 
 
-def _evaluate_pairs(cam: FloatArray, tgt: FloatArray, spec: ViewSpec) -> FloatArray:
-    """Eq. (3) on validated arrays, in place on two broadcast temporaries.
+_EXP_FLOOR = -700.0
+# computed by the same vectorised loop as in the kernel, so the subtraction there gives exactly 0
+_EXP_FLOOR_VALUE = float(np.exp(np.full(16, _EXP_FLOOR))[0])
+_CHUNK = 1 << 15
+"""Pairs per block in :func:`_evaluate_pairs`: a block's temporaries (4 x 256 kB) stay
+in the CPU cache, which bounds the throughput of large broadcasts."""
 
-    The hot path of the library (planner, simulator, plots): one pass per
-    operation and no extra copies, which roughly doubles throughput over the
-    plain expression.
+
+def _evaluate_pairs(cam: FloatArray, tgt: FloatArray, spec: ViewSpec) -> FloatArray:
+    """Eq. (3) on validated arrays: the hot path of the library (planner, simulator, plots).
+
+    Per-target quantities (the facing direction) are computed once at the targets'
+    own shape. Large broadcasts are evaluated in blocks along their first axis,
+    each in place on three temporaries, so every pass works in cache rather than
+    main memory (about 1.5 times the throughput of one pass over the whole array).
     """
     if cam.ndim == 1 and tgt.ndim == 1:  # one pair: in-place ufuncs need arrays
         return _evaluate_pairs(cam[None], tgt[None], spec)[0]
+    shape = np.broadcast_shapes(cam.shape[:-1], tgt.shape[:-1])
     psi = tgt[..., 2] + spec.facing_offset
-    fx, fy = np.cos(psi), np.sin(psi)
-    dx = cam[..., 0] - tgt[..., 0]
-    dy = cam[..., 1] - tgt[..., 1]
-    r = dx * dx
-    r += dy * dy
+    # half the facing direction folds eq. (2)'s factor 1/2 into the dot product
+    hfx, hfy = 0.5 * np.cos(psi), 0.5 * np.sin(psi)
+    parts = [cam[..., 0], cam[..., 1], tgt[..., 0], tgt[..., 1], hfx, hfy]
+    out = np.empty(shape)
+    rows = max(1, _CHUNK // max(math.prod(shape[1:]), 1))
+    if rows >= shape[0]:
+        _pair_kernel(*parts, spec=spec, out=out)
+        return out
+    # blocks along the first output axis; an input broadcast along it is not sliced
+    parts = [a.reshape((1,) * (len(shape) - a.ndim) + a.shape) for a in parts]
+    for start in range(0, shape[0], rows):
+        block = slice(start, start + rows)
+        _pair_kernel(*(a[block] if a.shape[0] > 1 else a for a in parts), spec=spec,
+                     out=out[block])
+    return out
+
+
+def _pair_kernel(
+    cx: FloatArray, cy: FloatArray, tx: FloatArray, ty: FloatArray,
+    hfx: FloatArray, hfy: FloatArray, *, spec: ViewSpec, out: FloatArray,
+) -> None:
+    """``out = E_dist * E_facing``, eqs. (1)-(3), for broadcastable per-coordinate inputs."""
+    dx = np.subtract(cx, tx)
+    dy = np.subtract(cy, ty)
+    r = np.multiply(dx, dx)
+    r += np.multiply(dy, dy, out=out)  # ``out`` is scratch until the last line
     np.sqrt(r, out=r)
-    dx *= fx
-    dy *= fy
-    dx += dy  # d . f
+    dx *= hfx
+    dy *= hfy
+    dx += dy  # (d . f) / 2
     on_target = not r.all()
     with np.errstate(invalid="ignore", divide="ignore"):
-        np.divide(dx, r, out=dx)  # c = cos of the angle between d and the facing direction
-    dx += 1.0
-    dx *= 0.5  # E_facing, eq. (2)
+        dx /= r
+    dx += 0.5  # E_facing, eq. (2): (1 + cos) / 2
     if on_target:
         dx[r == 0] = 0.0  # a camera on the target sees nothing of it
     if spec.max_range is not None:
         dx[r > spec.max_range] = 0.0
     r -= spec.d_opt
-    r *= 1.0 / spec.sigma
     r *= r
-    r *= -0.5
-    np.exp(r, out=r)  # E_dist, eq. (1)
-    r *= dx
-    return r
+    r *= -0.5 / (spec.sigma * spec.sigma)
+    # E_dist, eq. (1). Underflowing exponents take a scalar slow path of np.exp (20x slower,
+    # and most pairs of a large scene are far apart): clamp them, then subtract the clamped
+    # value, which leaves every E_dist above 1e-288 bit for bit and makes far pairs exactly 0.
+    np.maximum(r, _EXP_FLOOR, out=r)
+    np.exp(r, out=r)
+    r -= _EXP_FLOOR_VALUE
+    np.multiply(r, dx, out=out)
 
 
 def fits_in_fov(cameras: Any, targets: Any, fov: float | None) -> bool | np.ndarray:

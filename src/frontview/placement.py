@@ -9,7 +9,8 @@ own optimum, their centroid, and every pairwise intersection of the
 found; they decide :attr:`Placement.unique`.
 
 The batched :func:`optimal_positions` runs all groups of a planning step in one
-set of array operations.
+set of array operations; each iteration works on the seeds still climbing only,
+with the targets on the leading axis so the sums over them are row additions.
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ import numpy as np
 
 from ._validate import FloatArray, as_points
 from .errors import InputShapeError
-from .evaluation import ViewSpec, _evaluate_pairs, evaluate_combined, fits_in_fov
+from .evaluation import ViewSpec, _evaluate_pairs, evaluate_combined
 
 __all__ = [
     "UNIQUE_RTOL",
@@ -156,7 +157,7 @@ def _seeds(
         seeds += [mid + across, mid - across]
         valid += [pair_ok, pair_ok]
     points, ok = np.concatenate(seeds, axis=1), np.concatenate(valid, axis=1)
-    # seeds of padding targets become copies of the centroid: same path, merged at the end
+    # seeds of padding targets are not climbed (ok is False): park them on the centroid
     return np.where(ok, points, centroid[:, None]), ok
 
 
@@ -166,18 +167,20 @@ def _log_objective(
     """``log prod_k E_k`` at seeds ``z`` (B, S), with gradient and Hessian, in complex form.
 
     Points and vectors are complex numbers ``x + iy`` (targets ``tz``, facing
-    directions ``f``, both (B, K)). A symmetric 2 x 2 matrix is stored as its half
+    directions ``f``, both (K, B): targets lead, so the sums over them are fast
+    additions of whole rows). A symmetric 2 x 2 matrix is stored as its half
     trace ``t`` and ``w = (h_xx - h_yy) / 2 + i h_xy``, so that ``H v = t v + w conj(v)``
     and its eigenvalues are ``t +- |w|``. This halves the number of numpy calls,
-    which dominate at these array sizes.
+    which dominate at these array sizes. ``m`` (K, B, 1) weights padding targets 0.
 
     Returns ``val`` (B, S), gradient ``g`` (B, S) complex, ``t`` (B, S), ``w`` (B, S) complex.
     """
-    d = z[:, :, None] - tz[:, None, :]  # (B, S, K)
-    ir = 1.0 / np.maximum(np.abs(d), 1e-12)
+    d = z[None] - tz[:, :, None]  # (K, B, S)
+    dx, dy = d.real, d.imag
+    ir = 1.0 / np.sqrt(np.maximum(dx * dx + dy * dy, 1e-24))
     u = d * ir
-    fk = f[:, None, :]
-    c = (u * fk.conj()).real
+    fk = f[:, :, None]
+    c = u.real * fk.real + u.imag * fk.imag
     ioc = 1.0 / np.maximum(1.0 + c, _LOG_FLOOR)
     inv_s = 1.0 / spec.sigma
     zz = inv_s / ir - spec.d_opt * inv_s  # (r - d_opt) / sigma
@@ -189,84 +192,114 @@ def _log_objective(
     dr = spec.d_opt * ir
     ir2oc = ir * ir * ioc
     hoc2 = 0.5 * ioc * ioc
-    t = (dr - 2.0) * (0.5 * inv_s * inv_s) - 0.5 * c * ir2oc - (gc * gc.conj()).real * hoc2
+    gx, gy = gc.real, gc.imag
+    t = (dr - 2.0) * (0.5 * inv_s * inv_s) - 0.5 * c * ir2oc - (gx * gx + gy * gy) * hoc2
     w = (dr * (-0.5 * inv_s * inv_s) + 1.5 * c * ir2oc) * (u * u)
     w -= (fk * ir2oc) * u + gc * gc * hoc2
     if m is not None:
         val, g, t, w = val * m, g * m, t * m, w * m
-    return val.sum(-1), g.sum(-1), t.sum(-1), w.sum(-1)
+    return val.sum(0), g.sum(0), t.sum(0), w.sum(0)
 
 
 def _newton_ascent(
-    z: np.ndarray, tz: np.ndarray, f: np.ndarray, mask: np.ndarray, spec: ViewSpec, *,
-    xtol: float,
-) -> tuple[np.ndarray, FloatArray, FloatArray, np.ndarray, int, int]:
-    """Trust-region Newton ascent of all seeds ``z`` (B, S, complex) at once.
+    z: np.ndarray, tz: np.ndarray, f: np.ndarray, mask: np.ndarray, valid: np.ndarray,
+    spec: ViewSpec, *, xtol: float,
+) -> tuple[np.ndarray, FloatArray, np.ndarray, int, int]:
+    """Trust-region Newton ascent of the ``valid`` seeds ``z`` (B, S, complex) at once.
 
-    Returns points (B, S, complex), log values, the Hessian's largest eigenvalue
-    (inf for a seed merged into another's maximum), converged flags, iterations
-    and evaluations. Seeds whose step turns non-finite (a degenerate spot such as
-    two coincident targets) stop where they are.
+    Returns points (B, S, complex), the Hessian's largest eigenvalue (inf for a
+    seed merged into another's maximum, 0 for seeds not climbed), converged flags
+    (True for seeds not climbed), iterations and evaluations. Seeds whose step
+    turns non-finite (a degenerate spot such as two coincident targets) stop
+    where they are.
     """
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-        return _newton_loop(z, tz, f, mask, spec, xtol)
+        return _newton_loop(z, tz, f, mask, valid, spec, xtol)
 
 
 def _newton_loop(
-    z: np.ndarray, tz: np.ndarray, f: np.ndarray, mask: np.ndarray, spec: ViewSpec,
-    xtol: float,
-) -> tuple[np.ndarray, FloatArray, FloatArray, np.ndarray, int, int]:
-    m = None if mask.all() else mask[:, None, :].astype(float)
+    z: np.ndarray, tz: np.ndarray, f: np.ndarray, mask: np.ndarray, valid: np.ndarray,
+    spec: ViewSpec, xtol: float,
+) -> tuple[np.ndarray, FloatArray, np.ndarray, int, int]:
     # a seed exactly on a target has no direction to it: nudge it in front of that target
     hit = (np.abs(z[:, :, None] - tz[:, None, :]) < 1e-9 * spec.d_opt) & mask[:, None, :]
     if hit.any():
         z = z + (hit * f[:, None, :]).sum(axis=2) * (1e-3 * spec.d_opt)
-    val, g, t, w = _log_objective(z, tz, f, m, spec)
-    radius = np.full(z.shape, spec.sigma)
-    done = np.zeros(z.shape, dtype=bool)
-    n_eval = z.size
+    b, s = z.shape
+    tz, f = np.ascontiguousarray(tz.T), np.ascontiguousarray(f.T)  # (K, B), see _log_objective
+    m = None if mask.all() else mask.T[:, :, None].astype(float)
+
+    def objective(at: np.ndarray, rows: np.ndarray) -> tuple[np.ndarray, ...]:
+        out = _log_objective(at[:, None], tz[:, rows], f[:, rows],
+                             None if m is None else m[:, rows], spec)
+        return tuple(o[:, 0] for o in out)
+
+    # Only seeds still climbing are iterated (``act``: flat seed indices, ascending, with
+    # their state in compact arrays): most converge within a few iterations and a handful
+    # take ~20, so this does about a fifth of the work of iterating every seed throughout.
+    # Seeds that finished keep their point and value in the flat arrays ``zf``, ``valf``.
+    zf = np.array(z, dtype=complex).reshape(-1)
+    act = np.flatnonzero(valid)
+    rows = act // s
+    za = zf[act]
+    va, ga, ta, wa = objective(za, rows)
+    valf = np.full(b * s, -np.inf)
+    valf[act] = va
+    lam = np.zeros(b * s)  # largest Hessian eigenvalue of each finished seed
+    settled = np.zeros(b * s, dtype=bool)  # climbed seeds that finished (or merged)
+    ra = np.full(act.size, spec.sigma)  # trust radii
+    n_eval = act.size
     floor_shift = 1e-6 / spec.sigma**2
     merge_radius = spec.sigma / 20.0
-    merged = np.zeros(z.shape, dtype=bool)
     iterations = 0
     for iterations in range(1, _MAX_ITER + 1):  # noqa: B007 (reported after the loop)
         # shift the Hessian until it is negative definite: always an ascent direction
-        aw = np.abs(w)
-        tt = t - np.maximum(t + aw + floor_shift, 0.0)
-        step = (w * np.conj(g) - tt * g) / (tt * tt - aw * aw)
+        aw = np.abs(wa)
+        tt = ta - np.maximum(ta + aw + floor_shift, 0.0)
+        step = (wa * np.conj(ga) - tt * ga) / (tt * tt - aw * aw)
         length = np.abs(step)
+        # converged: a full Newton step this short, or a gain below rounding of log E;
         # a degenerate seed (on a target, or a flat plateau) stops where it is
-        bad = ~np.isfinite(length)
-        if bad.any():
-            done |= bad
-            step[bad], length[bad] = 0.0, 0.0
-        # converged: a full Newton step this short, or a gain below rounding of log E
-        gain = 0.5 * (g.real * step.real + g.imag * step.imag)
-        done |= (length <= xtol) | (gain <= 1e-15 * (1.0 + np.abs(val)))
-        if done.all():
-            break
-        scale = np.where(done, 0.0, np.minimum(1.0, radius / np.maximum(length, 1e-300)))
-        trial = z + scale * step
-        tval, tg, tt_, tw = _log_objective(trial, tz, f, m, spec)
-        n_eval += int((~done).sum())
-        better = (tval >= val) & ~done & np.isfinite(tval)
-        z = np.where(better, trial, z)
-        val = np.where(better, tval, val)
-        g = np.where(better, tg, g)
-        t = np.where(better, tt_, t)
-        w = np.where(better, tw, w)
-        radius = np.where(better, np.minimum(2.0 * radius, 4.0 * spec.d_opt), 0.25 * radius)
-        done |= radius <= xtol
-        # a climbing seed that enters the close neighbourhood (sigma / 20) of a converged,
-        # higher maximum would end there: it merges now instead of crawling the last metres
-        if done.any() and not done.all():
-            near = np.abs(z[:, :, None] - z[:, None, :]) < merge_radius  # (B, S, S)
-            above = near & done[:, None, :] & (val[:, None, :] > val[:, :, None])
-            merged |= above.any(axis=-1) & ~done
-            done |= merged
-    # merged seeds duplicate the maximum they joined: flag them as no maximum of their own
-    lam_max = np.where(merged, np.inf, t + np.abs(w))
-    return z, val, lam_max, done, iterations, n_eval
+        gain = 0.5 * (ga.real * step.real + ga.imag * step.imag)
+        stop = ~np.isfinite(length) | (length <= xtol) | (gain <= 1e-15 * (1.0 + np.abs(va)))
+        if stop.any():
+            settled[act[stop]] = True
+            lam[act[stop]] = (ta + aw)[stop]
+            go = ~stop
+            act, rows, za, va, ga, ta, wa, ra, step, length = (
+                x[go] for x in (act, rows, za, va, ga, ta, wa, ra, step, length)
+            )
+            if act.size == 0:
+                break
+        trial = za + np.minimum(1.0, ra / np.maximum(length, 1e-300)) * step
+        tval, tg, tt_, tw = objective(trial, rows)
+        n_eval += act.size
+        better = (tval >= va) & np.isfinite(tval)
+        za, va, ga, ta, wa = (np.where(better, new, old) for new, old in
+                              ((trial, za), (tval, va), (tg, ga), (tt_, ta), (tw, wa)))
+        zf[act], valf[act] = za, va
+        ra = np.where(better, np.minimum(2.0 * ra, 4.0 * spec.d_opt), 0.25 * ra)
+        small = ra <= xtol
+        settled[act[small]] = True
+        # a climbing seed that enters the close neighbourhood (sigma / 20) of a finished,
+        # higher seed would end there: it merges now instead of crawling the last metres
+        peers = rows[:, None] * s + np.arange(s)  # (N, S) flat indices of each seed's group
+        joins = settled[peers] & (valf[peers] > va[:, None])
+        joins &= np.abs(zf[peers] - za[:, None]) < merge_radius
+        merged = joins.any(axis=1) & ~small
+        stop = merged | small
+        if stop.any():
+            settled[act[stop]] = True
+            lam[act[stop]] = np.where(merged, np.inf, ta + np.abs(wa))[stop]
+            go = ~stop
+            act, rows, za, va, ga, ta, wa, ra = (
+                x[go] for x in (act, rows, za, va, ga, ta, wa, ra)
+            )
+            if act.size == 0:
+                break
+    lam[act] = ta + np.abs(wa)  # seeds still climbing after the last iteration
+    done = ~valid.reshape(-1) | settled
+    return zf.reshape(b, s), lam.reshape(b, s), done.reshape(b, s), iterations, n_eval
 
 
 def _as_groups(targets: Any, mask: Any) -> tuple[FloatArray, np.ndarray]:
@@ -292,15 +325,14 @@ def _solve(
 ) -> dict[str, Any]:
     tz, f = _complex_targets(tgt, spec)
     seeds, valid = _seeds(tz, f, mask, spec)
-    z, _, lam_max, done, nit, nfev = _newton_ascent(seeds, tz, f, mask, spec, xtol=xtol)
+    z, lam_max, done, nit, nfev = _newton_ascent(seeds, tz, f, mask, valid, spec, xtol=xtol)
     b, s = z.shape
     p = np.stack([z.real, z.imag], axis=-1)
     # true scores, with the fov / max_range cut-offs; padding targets count as factor 1
     e = _evaluate_pairs(p[:, :, None, :], tgt[:, None], spec)  # (B, S, K)
     score = np.where(mask[:, None, :], e, 1.0).prod(-1)
     if spec.fov is not None:
-        ok = np.stack([np.asarray(fits_in_fov(p[i], tgt[i][mask[i]], spec.fov)) for i in range(b)])
-        score = np.where(ok, score, 0.0)
+        score = np.where(_fits_in_fov(p, tgt, mask, spec.fov), score, 0.0)
     on_target = (np.abs(z[:, :, None] - tz[:, None, :]) < 1e-6 * spec.d_opt) & mask[:, None, :]
     with np.errstate(invalid="ignore"):
         is_max = valid & (lam_max < 0) & ~on_target.any(axis=-1)
@@ -328,6 +360,24 @@ def _solve(
         "point_scores": ranked,
         "order": order,
     }
+
+
+def _fits_in_fov(p: FloatArray, tgt: FloatArray, mask: np.ndarray, fov: float) -> np.ndarray:
+    """:func:`~frontview.evaluation.fits_in_fov` for seeds ``p`` (B, S, 2) of padded groups.
+
+    A padding target takes the bearing of its group's first real target: a
+    repeated bearing adds a zero gap, so the widest gap, hence the answer, is the
+    unpadded one.
+    """
+    if fov >= 2.0 * math.pi or tgt.shape[1] <= 1:
+        return np.ones(p.shape[:2], dtype=bool)
+    bearings = np.arctan2(tgt[:, None, :, 1] - p[..., 1, None],
+                          tgt[:, None, :, 0] - p[..., 0, None])  # (B, S, K)
+    first = np.argmax(mask, axis=1)  # (B,)
+    fill = np.take_along_axis(bearings, first[:, None, None], axis=2)  # (B, S, 1)
+    bearings = np.sort(np.where(mask[:, None, :], bearings, fill), axis=-1)
+    gaps = np.diff(bearings, axis=-1, append=bearings[..., :1] + 2.0 * math.pi)
+    return 2.0 * math.pi - gaps.max(axis=-1) <= fov + 1e-12
 
 
 @functools.lru_cache(maxsize=64)

@@ -234,7 +234,7 @@ def test_scalable_never_beats_exact_and_gap_is_small():
         gaps.append(len(greedy) - len(exact))
     assert min(gaps) >= 0  # the exact answer is a minimum
     # measured: one extra group in one of these 10 clusters (mean 0.1); the benchmark
-    # measures 200 clusters (benchmarks/bench_planning.py, "grouping gap")
+    # measures 200 clusters (frontview bench planning, the "grouping_gap" row)
     assert np.mean(gaps) <= 0.3
 
 

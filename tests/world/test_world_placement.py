@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import shapely
 from _world_layouts import random_region
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from frontview import Placement, PlacementBatch, ViewSpec, evaluate_combined, optimal_position
@@ -129,6 +129,7 @@ def test_batch_matches_single_groups():
 
 @settings(max_examples=30)
 @given(st.integers(0, 100_000), st.integers(1, 3), st.sampled_from([0.0, 0.2]))
+@example(1049, 1, 0.2)  # a better grid point next to a convex corner, outside is_free
 def test_placements_are_free_and_see_their_targets(seed, k, clearance):
     region = random_region(seed)
     rng = np.random.default_rng(seed)
@@ -147,7 +148,10 @@ def test_placements_are_free_and_see_their_targets(seed, k, clearance):
         xmin, ymin, xmax, ymax = region.bounds
         xs, ys = np.arange(xmin, xmax, 0.4), np.arange(ymin, ymax, 0.4)
         grid = np.stack(np.meshgrid(xs, ys), axis=-1).reshape(-1, 2)
-        grid = grid[region.wall_distance(grid) >= clearance]
+        # feasible as the placement defines it: Region.is_free's mitred erosion, which is
+        # conservative next to convex obstacle corners (exact distance >= clearance there
+        # is not enough; seed 1049 has a better grid point in such a corner)
+        grid = grid[np.asarray(region.is_free(grid, clearance=clearance))]
         ok = np.ones(len(grid), dtype=bool)
         for t in targets:
             ok &= shapely.covers(region.free_space, shapely.linestrings(

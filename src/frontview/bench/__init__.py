@@ -1,8 +1,15 @@
 """Benchmarks behind ``frontview bench`` and the scripts in ``benchmarks/``.
 
-Each module has ``run(quick: bool = False) -> list[dict]``; a row names the case
-and gives medians over repeats, with a naive reference measured in the same run
-where one exists. Speed targets live here, never in timed unit tests.
+Each module has ``run(quick: bool = False) -> list[dict]``; a row names its
+``suite`` and ``kind`` and gives medians over repeats (wall and CPU time), with a
+naive reference measured in the same run where one exists, fitted growth
+exponents, and the targets of issue 7 on the rows they concern (``meets_target``).
+Speed targets live here, never in timed unit tests.
+
+* ``evaluation``: camera-target pairs per second of eq. (3);
+* ``placement``: ``optimal_position`` against the dense grid, batched placement;
+* ``planning``: one planning step for (K, M) up to (500, 1000), growth in K and M;
+* ``sim``: simulator robot-steps per second for M = 10, 100, 1000, memory per step.
 """
 
 from __future__ import annotations
@@ -16,6 +23,8 @@ __all__ = ["SUITES", "load"]
 SUITES: dict[str, str] = {
     "evaluation": "evaluation",
     "placement": "placement",
+    "planning": "planning",
+    "sim": "sim",
 }
 
 
@@ -24,4 +33,5 @@ def load(name: str) -> Callable[..., list[dict]]:
     if name not in SUITES:
         raise ValueError(f"unknown benchmark suite {name!r}; choose from {sorted(SUITES)}")
     module = importlib.import_module(f".{SUITES[name]}", __name__)
-    return module.run  # type: ignore[no-any-return]
+    run: Callable[..., list[dict]] = module.run
+    return run

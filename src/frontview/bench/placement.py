@@ -1,14 +1,32 @@
-"""``optimal_position`` against the dense-grid reference, for 1, 2 and 3 targets."""
+"""``optimal_position`` against the dense-grid reference, for 1, 2 and 3 targets.
+
+Rows (``kind``):
+
+* ``grid_reference``: per K in {1, 2, 3}, over the paper's scene (Fig. 2, our
+  Fig. 3 reconstruction, a three-target scene) and random ones: the median time
+  of :func:`~frontview.optimal_position`, of the reference
+  :func:`~frontview.placement.grid_search_position` (a grid of spacing
+  ``sigma / 40``, ``sigma / 20`` in quick mode, over the targets' box grown by
+  ``spec.reach``, then Nelder-Mead from its best point) timed in the same run,
+  their ratio, and the score gap ``ours - grid`` (positive: ours is better);
+* ``batch``: :func:`~frontview.optimal_positions` on B random groups of K = 2
+  and 3 targets (groups per second), then ``growth``: the exponent of the time
+  in B (1 is linear).
+"""
 
 from __future__ import annotations
 
+import functools
 import math
+from typing import Any
 
 import numpy as np
 
 from ..evaluation import ViewSpec
 from ..placement import grid_search_position, optimal_position, optimal_positions
-from ._timing import median_time
+from ._timing import growth_exponent, interleaved_medians, median_time
+
+SPEC = ViewSpec(2.0, 0.4)
 
 #: the paper's scenes (Fig. 2, our Fig. 3 reconstruction) and a three-target scene
 FIXED: dict[int, np.ndarray] = {
@@ -28,45 +46,54 @@ def scenes(k: int, n: int, seed: int = 0) -> list[np.ndarray]:
     return out
 
 
-def run(quick: bool = False) -> list[dict]:
-    """Median speed ratio and worst score gap of ``optimal_position`` against the grid.
-
-    The reference is :func:`frontview.placement.grid_search_position`: a grid of
-    spacing ``sigma / 40`` over the targets' box grown by ``spec.reach``, then
-    Nelder-Mead from its best point. Both are timed on the same scenes in the same
-    run; the gap is ``ours - grid`` (positive: ours is better).
-    """
-    spec = ViewSpec(2.0, 0.4)
-    rows = []
-    repeats = 3 if quick else 5
-    n_scenes = 3 if quick else 10
-    for k in (1, 2, 3):
-        ratios, gaps, t_ours_all, t_grid_all, n_pts = [], [], [], [], 0
-        for tg in scenes(k, 1 if k == 1 else n_scenes):
-            t_ours = median_time(lambda tg=tg: optimal_position(tg, spec), repeats=repeats)
-            t_grid = median_time(lambda tg=tg: grid_search_position(tg, spec), repeats=repeats,
-                                 min_time=0.0)
-            _, grid_score, n_pts = grid_search_position(tg, spec)
-            ratios.append(t_grid / t_ours)
-            gaps.append(optimal_position(tg, spec).score - grid_score)
-            t_ours_all.append(t_ours)
-            t_grid_all.append(t_grid)
-        rows.append({
-            "suite": "placement", "case": f"optimal_position K={k} ({len(ratios)} scenes)",
-            "median_s": float(np.median(t_ours_all)),
-            "reference": f"grid sigma/40 (~{n_pts} pts) + Nelder-Mead",
-            "reference_median_s": float(np.median(t_grid_all)),
-            "speedup": float(np.median(ratios)), "speedup_min": float(np.min(ratios)),
-            "score_gap_min": float(np.min(gaps)), "score_gap_max": float(np.max(gaps)),
-        })
-    rng = np.random.default_rng(1)
-    b = 200 if quick else 2000
-    groups = np.concatenate(
-        [rng.uniform(-1.5, 1.5, (b, 3, 2)), rng.uniform(-math.pi, math.pi, (b, 3, 1))], axis=-1
+def groups(b: int, k: int, seed: int = 1) -> np.ndarray:
+    """``b`` random groups of ``k`` targets in a 3 m box, any heading: (b, k, 3)."""
+    rng = np.random.default_rng(seed)
+    return np.concatenate(
+        [rng.uniform(-1.5, 1.5, (b, k, 2)), rng.uniform(-math.pi, math.pi, (b, k, 1))], axis=-1
     )
-    t_batch = median_time(lambda: optimal_positions(groups, spec), repeats=repeats, min_time=0.0)
-    rows.append({
-        "suite": "placement", "case": f"optimal_positions batch B={b}, K=3",
-        "median_s": t_batch, "groups_per_s": b / t_batch,
-    })
-    return rows
+
+
+def _against_grid(k: int, n_scenes: int, repeats: int, spacing: float) -> dict[str, Any]:
+    ratios, gaps, ours_s, grid_s, n_pts = [], [], [], [], 0
+    reference = functools.partial(grid_search_position, spec=SPEC, spacing=spacing)
+    for tg in scenes(k, 1 if k == 1 else n_scenes):
+        ours = median_time(functools.partial(optimal_position, tg, SPEC), repeats=repeats)
+        _, grid_score, n_pts = reference(tg)  # also warms it up
+        (grid,) = interleaved_medians([functools.partial(reference, tg)], repeats, warmup=False)
+        ratios.append(grid.wall / ours)
+        gaps.append(optimal_position(tg, SPEC).score - grid_score)
+        ours_s.append(ours)
+        grid_s.append(grid.wall)
+    return {
+        "suite": "placement", "kind": "grid_reference", "K": k, "scenes": len(ratios),
+        "median_ms": 1e3 * float(np.median(ours_s)),
+        "reference": f"grid sigma/{SPEC.sigma / spacing:.0f} (~{n_pts} pts) + Nelder-Mead",
+        "reference_ms": 1e3 * float(np.median(grid_s)),
+        "speedup": float(np.median(ratios)), "speedup_min": float(np.min(ratios)),
+        "score_gap_min": float(np.min(gaps)), "score_gap_max": float(np.max(gaps)),
+    }
+
+
+def run(quick: bool = False) -> list[dict[str, Any]]:
+    """All rows (see the module docstring); ``quick``: fewer scenes, sizes and repeats."""
+    repeats = 2 if quick else 5
+    # quick: the fixed scenes only, on a grid of half the resolution
+    spacing = SPEC.sigma / (20.0 if quick else 40.0)
+    rows = [_against_grid(k, 1 if quick else 10, repeats, spacing) for k in (1, 2, 3)]
+    sizes = (50, 200) if quick else (100, 400, 1600)
+    growth = []
+    for k in (2, 3):
+        times = []
+        for b in sizes:
+            batch = groups(b, k)
+            (t,) = interleaved_medians([functools.partial(optimal_positions, batch, SPEC)],
+                                       repeats)
+            times.append(t.wall)
+            rows.append({"suite": "placement", "kind": "batch", "K": k, "B": b,
+                         "median_ms": 1e3 * t.wall, "cpu_ms": 1e3 * t.cpu,
+                         "groups_per_s": b / t.wall, "repeats": repeats})
+        growth.append({"suite": "placement", "kind": "growth", "in": "B", "K": k,
+                       "sizes": f"{sizes[0]}-{sizes[-1]}",
+                       "exponent": growth_exponent(sizes, times)})
+    return rows + growth

@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 
 from .._validate import FloatArray
+from ..dynamics.unicycle import SUBSET_MIN, modulo
 
 __all__ = ["aim_points", "pan_step"]
 
@@ -86,9 +87,26 @@ def pan_step(
     >>> pan_step(np.array([0.0]), np.zeros((1, 2)), np.array([[0.0, 1.0]]), 1.0, 0.5)
     array([0.5])
     """
+    aiming = ~np.isnan(aims[:, 0])
+    if pan.shape[0] < SUBSET_MIN:
+        return np.where(aiming, _turn(pan, positions, aims, max_pan_rate, dt), pan)
+    # a large team: only the cameras with an aim turn, the others keep their pan
+    out = np.array(pan, dtype=np.float64)
+    rows = np.flatnonzero(aiming)
+    if rows.size:
+        rate = max_pan_rate if np.ndim(max_pan_rate) == 0 else np.asarray(max_pan_rate)[rows]
+        out[rows] = _turn(out[rows], positions[rows], aims[rows], rate, dt)
+    return out
+
+
+def _turn(
+    pan: FloatArray, positions: FloatArray, aims: FloatArray, max_pan_rate: Any, dt: float
+) -> FloatArray:
+    """New pan angles towards ``aims``; a NaN aim turns nothing (but may re-wrap the pan)."""
     desired = np.arctan2(aims[:, 1] - positions[:, 1], aims[:, 0] - positions[:, 0])
-    # no aim: no turn; NaN must not reach np.remainder, which is ~15x slower on NaN
+    # NaN must not reach np.remainder, which is ~15x slower on NaN
     desired = np.where(np.isnan(desired), pan, desired)
-    delta = np.remainder(desired - pan + math.pi, _TWO_PI) - math.pi
+    delta = modulo(desired - pan + math.pi, _TWO_PI) - math.pi
     limit = max_pan_rate * dt
-    return np.remainder(pan + np.clip(delta, -limit, limit) + math.pi, _TWO_PI) - math.pi
+    out: FloatArray = modulo(pan + np.clip(delta, -limit, limit) + math.pi, _TWO_PI) - math.pi
+    return out

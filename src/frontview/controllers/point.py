@@ -31,8 +31,8 @@ from typing import Any, ClassVar
 import numpy as np
 
 from .._validate import FloatArray, positive
-from ..dynamics.unicycle import HEADING, UnicycleLimits
-from .base import Controller
+from ..dynamics.unicycle import HEADING, UnicycleLimits, modulo
+from .base import Controller, only_with_goals
 from .registry import register_controller
 
 __all__ = ["PointController", "regulate"]
@@ -59,10 +59,10 @@ def regulate(
     """
     heading = state[:, HEADING]
     rho = np.hypot(dx, dy)
-    alpha = np.remainder(np.arctan2(dy, dx) - heading + math.pi, _TWO_PI) - math.pi
+    alpha = modulo(np.arctan2(dy, dx) - heading + math.pi, _TWO_PI) - math.pi
     cos_a = np.cos(alpha)
     if reverse:
-        alpha_b = np.remainder(alpha + 0.5 * math.pi, math.pi) - 0.5 * math.pi
+        alpha_b = modulo(alpha + 0.5 * math.pi, math.pi) - 0.5 * math.pi
     else:
         alpha_b = alpha
         cos_a = np.maximum(cos_a, 0.0)
@@ -129,11 +129,16 @@ class PointController(Controller):
         limits: UnicycleLimits,
     ) -> FloatArray:
         """Desired ``(v, omega)``; see :meth:`Controller.command`."""
-        idle = np.isnan(goals[:, 0])
-        dx = np.where(idle, 0.0, goals[:, 0] - state[:, 0])
-        dy = np.where(idle, 0.0, goals[:, 1] - state[:, 1])
+        return only_with_goals(self._law, state, goals, goal_velocities, limits)
+
+    def _law(
+        self, state: FloatArray, goals: FloatArray, goal_velocities: FloatArray,
+        limits: UnicycleLimits,
+    ) -> FloatArray:
+        """The command of robots that all have a goal."""
         v, w = regulate(
-            state, dx, dy, limits.max_speed, k_rho=self.k_rho, k_alpha=self.k_alpha,
-            reverse=self.reverse, arrive_radius=self.arrive_radius,
+            state, goals[:, 0] - state[:, 0], goals[:, 1] - state[:, 1], limits.max_speed,
+            k_rho=self.k_rho, k_alpha=self.k_alpha, reverse=self.reverse,
+            arrive_radius=self.arrive_radius,
         )
         return np.stack([v, w], axis=1)

@@ -48,7 +48,7 @@ import numpy as np
 
 from .._validate import FloatArray, non_negative, positive
 from ..dynamics.unicycle import HEADING, UnicycleLimits
-from .base import Controller
+from .base import Controller, only_with_goals
 from .point import regulate
 from .registry import register_controller
 
@@ -132,16 +132,22 @@ class TrackingController(Controller):
         limits: UnicycleLimits,
     ) -> FloatArray:
         """Desired ``(v, omega)``; see :meth:`Controller.command`."""
-        idle = np.isnan(goals[:, 0])
-        dx = np.where(idle, 0.0, goals[:, 0] - state[:, 0])
-        dy = np.where(idle, 0.0, goals[:, 1] - state[:, 1])
+        return only_with_goals(self._law, state, goals, goal_velocities, limits)
+
+    def _law(
+        self, state: FloatArray, goals: FloatArray, goal_velocities: FloatArray,
+        limits: UnicycleLimits,
+    ) -> FloatArray:
+        """The command of robots that all have a goal."""
+        dx = goals[:, 0] - state[:, 0]
+        dy = goals[:, 1] - state[:, 1]
         v_reg, w_reg = regulate(
             state, dx, dy, limits.max_speed, k_rho=self.k_rho, k_alpha=self.k_alpha,
             reverse=self.reverse, arrive_radius=self.arrive_radius,
         )
         ux = self.feedforward * goal_velocities[:, 0]
         uy = self.feedforward * goal_velocities[:, 1]
-        v_r = np.where(idle, 0.0, np.hypot(ux, uy))
+        v_r = np.hypot(ux, uy)
         heading = state[:, HEADING]
         c, s = np.cos(heading), np.sin(heading)
         e_x = c * dx + s * dy

@@ -37,12 +37,14 @@ __all__ = [
     "HEADING",
     "SPEED",
     "STATE_WIDTH",
+    "SUBSET_MIN",
     "TURN_RATE",
     "UnicycleLimits",
     "UnicycleStep",
     "X",
     "Y",
     "initial_state",
+    "modulo",
     "unicycle_step",
     "wrap_angle",
 ]
@@ -52,6 +54,12 @@ STATE_WIDTH = 5
 """Columns of a body state: ``x, y, heading, v, omega``."""
 
 _TWO_PI = 2.0 * math.pi
+
+SUBSET_MIN = 256
+"""From this many robots on, the inner-loop functions (:func:`unicycle_step`, the
+controllers, :func:`~frontview.controllers.pan_step`) work on the busy robots only
+when at most three quarters are busy; below it one pass over all is cheaper (a
+numpy call costs about a microsecond whatever its size). Both give the same numbers."""
 
 
 def wrap_angle(angle: Any) -> Any:
@@ -64,8 +72,28 @@ def wrap_angle(angle: Any) -> Any:
     >>> wrap_angle(np.array([np.pi, -np.pi])).round(6)
     array([-3.141593, -3.141593])
     """
-    out = np.remainder(np.asarray(angle, dtype=np.float64) + math.pi, _TWO_PI) - math.pi
+    out = modulo(np.asarray(angle, dtype=np.float64) + math.pi, _TWO_PI) - math.pi
     return float(out) if np.ndim(out) == 0 else out
+
+
+def modulo(x: Any, period: float) -> Any:
+    """``np.remainder(x, period)`` for ``period > 0``, bit for bit, at half its cost.
+
+    ``np.remainder`` is ``fmod`` plus a sign fix-up in a slow generic loop; doing
+    the fix-up as one masked addition gives the same numbers (numpy's own formula;
+    only a zero result may keep the sign of ``x``), which matters in the
+    simulator's inner loop.
+
+    Examples
+    --------
+    >>> modulo(np.array([-1.0, 7.0]), 3.0)
+    array([2., 1.])
+    """
+    if np.size(x) < 128:  # small arrays: the call overheads decide, and one call is fewer
+        return np.remainder(x, period)
+    out = np.fmod(x, period)
+    np.add(out, period, out=out, where=out < 0)
+    return out
 
 
 def _check_limit(owner: str, name: str, value: Any, *, allow_inf: bool) -> None:
@@ -128,6 +156,26 @@ class UnicycleLimits:
         for name in ("max_accel", "max_turn_accel", "max_pan_rate"):
             _check_limit("UnicycleLimits", name, getattr(self, name), allow_inf=True)
 
+    def take(self, rows: np.ndarray) -> UnicycleLimits:
+        """The limits of robots ``rows`` (scalar fields stay scalars).
+
+        The values were validated when this object was made, so they are not
+        checked again: this is for the inner loop of the simulator.
+
+        Examples
+        --------
+        >>> team = UnicycleLimits.stack([UnicycleLimits(), UnicycleLimits(max_speed=0.1)])
+        >>> team.take(np.array([1])).max_speed
+        array([0.1])
+        """
+        values = [getattr(self, name) for name in _LIMIT_FIELDS]
+        if not any(getattr(v, "ndim", 0) for v in values):
+            return self  # one set of limits for the whole team
+        out = object.__new__(UnicycleLimits)
+        for name, value in zip(_LIMIT_FIELDS, values, strict=True):
+            object.__setattr__(out, name, value[rows] if getattr(value, "ndim", 0) else value)
+        return out
+
     @classmethod
     def stack(cls, items: Sequence[UnicycleLimits]) -> UnicycleLimits:
         """One limits object whose fields are ``(M,)`` arrays, robot m from ``items[m]``.
@@ -162,6 +210,9 @@ class UnicycleStep(NamedTuple):
     state: FloatArray
     distance: FloatArray
     turned: FloatArray
+
+
+_LIMIT_FIELDS = tuple(f.name for f in fields(UnicycleLimits))
 
 
 def initial_state(poses: Any) -> FloatArray:
@@ -211,7 +262,8 @@ def unicycle_step(
     Notes
     -----
     Inputs are trusted (this is the simulator's inner loop); validate with
-    :func:`frontview._validate.as_matrix` at the edge.
+    :func:`frontview._validate.as_matrix` at the edge. Robots at rest with a zero
+    command (most released robots) are left exactly as they are and cost nothing.
 
     Examples
     --------
@@ -224,6 +276,32 @@ def unicycle_step(
     >>> step.state.round(6)
     array([[0.0025, 0.    , 0.    , 0.05  , 0.    ]])
     """
+    m = state.shape[0]
+    if m >= SUBSET_MIN:
+        moving = (state[:, SPEED] != 0.0) | (state[:, TURN_RATE] != 0.0)
+        moving |= (command[:, 0] != 0.0) | (command[:, 1] != 0.0)
+        if halt is not None:
+            moving &= ~halt
+        rows = np.flatnonzero(moving)
+        if 4 * rows.size <= 3 * m:
+            # the others stay put exactly; halted ones lose their speed (motors cut)
+            out = state.copy()
+            if halt is not None:
+                out[halt, SPEED] = 0.0
+                out[halt, TURN_RATE] = 0.0
+            distance, turned = np.zeros(m), np.zeros(m)
+            if rows.size:
+                sub = _step(state[rows], command[rows], limits.take(rows), dt, None)
+                out[rows], distance[rows], turned[rows] = sub.state, sub.distance, sub.turned
+            return UnicycleStep(out, distance, turned)
+    return _step(state, command, limits, dt, halt)
+
+
+def _step(
+    state: FloatArray, command: FloatArray, limits: UnicycleLimits, dt: float,
+    halt: np.ndarray | None,
+) -> UnicycleStep:
+    """:func:`unicycle_step` on every row given."""
     v0 = state[:, SPEED]
     w0 = state[:, TURN_RATE]
     vmax, wmax = limits.max_speed, limits.max_turn_rate
@@ -246,11 +324,14 @@ def unicycle_step(
     dtheta = w_mean * dt
     # np.sinc(x) = sin(pi x) / (pi x): the chord of an arc of angle dtheta
     chord = v_mean * dt * np.sinc(dtheta / _TWO_PI)
-    mid = state[:, HEADING] + 0.5 * dtheta
+    heading = state[:, HEADING]
+    mid = heading + 0.5 * dtheta
     out = np.empty_like(state)
     out[:, X] = state[:, X] + chord * np.cos(mid)
     out[:, Y] = state[:, Y] + chord * np.sin(mid)
-    out[:, HEADING] = np.remainder(state[:, HEADING] + dtheta + math.pi, _TWO_PI) - math.pi
+    # a heading that does not turn is kept as it is (re-wrapping it could move it by an ulp)
+    turned = modulo(heading + dtheta + math.pi, _TWO_PI) - math.pi
+    out[:, HEADING] = np.where(dtheta == 0.0, heading, turned)
     out[:, SPEED] = v1
     out[:, TURN_RATE] = w1
     return UnicycleStep(out, np.abs(v_mean) * dt, np.abs(dtheta))

@@ -3,6 +3,8 @@
 Each frame shows the targets (circles with facing marks), the cameras
 (squares with their pan direction), each camera's goal (a cross) and a dotted
 line from each observed target to its observer. Cameras are labelled from 1.
+A run in a world is drawn over its region (walls, obstacles, doorways), and
+targets appear only while they are present.
 """
 
 from __future__ import annotations
@@ -77,8 +79,16 @@ def animate(
     frames = np.unique(np.linspace(0, len(trace) - 1, min(max_frames, len(trace))).astype(int))
 
     fig, ax = plt.subplots(figsize=(6.5, 5.5))
+    world = trace.world
+    if world is not None:
+        from ..world.drawing import draw_region
+
+        draw_region(world, ax=ax, labels=True)
     pts = np.concatenate([trace.targets[..., :2].reshape(-1, 2),
                           trace.robots[..., :2].reshape(-1, 2)])
+    if world is not None:
+        pts = np.concatenate([pts, np.asarray(world.bounds).reshape(2, 2)])
+    pts = pts[np.isfinite(pts).all(axis=1)]  # absent targets are NaN
     lo, hi = pts.min(axis=0), pts.max(axis=0)
     pad = 0.1 * float((hi - lo).max() or 1.0)
     ax.set_xlim(lo[0] - pad, hi[0] + pad)

@@ -3,7 +3,10 @@
 Target paths are big circles with a facing mark at every planning step, the
 single-camera optimum (eq. 4 with eq. 5 for all targets) is a series of small
 circles, and each camera's path starts from a square mark. Cameras and
-objects are labelled from 1 (camera 1 is robot 0 of the trace).
+objects are labelled from 1 (camera 1 is robot 0 of the trace). A run in a
+world is drawn over its region (:func:`frontview.world.drawing.draw_region`):
+walls, obstacles, entrances (green) and exits (red); a target that comes and
+goes is drawn only while it is present.
 """
 
 from __future__ import annotations
@@ -63,12 +66,19 @@ def plot_trajectories(
     dict
         Artists: ``"ax"``, ``"targets"`` (list of PatchCollection, one per target),
         ``"facing"`` (LineCollection), ``"single_camera"`` (Line2D or None),
-        ``"cameras"`` (list of Line2D), ``"starts"`` (list of Line2D).
+        ``"cameras"`` (list of Line2D), ``"starts"`` (list of Line2D), ``"world"``
+        (the Axes the region was drawn on, or None without a world).
     """
     import matplotlib.pyplot as plt
 
     if ax is None:
         _, ax = plt.subplots(figsize=(9, 6))
+    world = trace.world
+    drawn = None
+    if world is not None:
+        from ..world.drawing import draw_region
+
+        drawn = draw_region(world, ax=ax)
     idx = mark_indices(trace, every)
     d_opt = float(trace.meta.get("spec", {}).get("d_opt", 1.0))
     radius = d_opt / 20.0 if circle_radius is None else circle_radius
@@ -76,8 +86,12 @@ def plot_trajectories(
 
     target_circles = []
     segments: list[np.ndarray] = []
+    present = trace.present
     for k in range(trace.n_targets):
-        pts = trace.targets[idx, k]
+        here = idx[present[idx, k]]
+        if here.size == 0:  # came and went between two marks: draw where it was once
+            here = np.flatnonzero(present[:, k])[:1]
+        pts = trace.targets[here, k]
         circles = PatchCollection(
             [Circle((float(x), float(y)), radius) for x, y in pts[:, :2]],
             facecolors="none", edgecolors="0.25", linewidths=1.1,
@@ -87,9 +101,9 @@ def plot_trajectories(
         target_circles.append(circles)
         tips = pts[:, :2] + radius * np.column_stack([np.cos(pts[:, 2]), np.sin(pts[:, 2])])
         segments.extend(np.stack([pts[:, :2], tips], axis=1))
-        first = pts[0]
-        ax.annotate(f"Object {k + 1}", first[:2], textcoords="offset points", xytext=(-12, -24),
-                    fontsize=9, color="0.25")
+        if len(pts):
+            ax.annotate(f"Object {k + 1}", pts[0, :2], textcoords="offset points",
+                        xytext=(-12, -24), fontsize=9, color="0.25")
     facing = LineCollection(segments, colors="0.25", linewidths=1.2)
     ax.add_collection(facing)
 
@@ -119,4 +133,4 @@ def plot_trajectories(
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, borderaxespad=0.0)
     ax.autoscale_view()
     return {"ax": ax, "targets": target_circles, "facing": facing, "single_camera": single,
-            "cameras": camera_lines, "starts": starts}
+            "cameras": camera_lines, "starts": starts, "world": drawn}

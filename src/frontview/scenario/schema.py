@@ -39,6 +39,36 @@ everything else SI: metres, seconds, joules)::
         start: [1.0, 0.0]
         velocity: [0.1, 0.0]
         facing_deg: null         # default: the direction of motion
+    policy: energy               # optional team policy (frontview.policies), or a
+                                 # mapping {kind: energy, weight: 0.2} with its options
+
+Without ``policy`` the team runs :class:`frontview.scheduling.Planner` with
+``planner.assignment``; with it, the named policy (``paper``, ``energy``,
+``hungarian``, ``nearest``, ``static``, ``acmommt``) replaces the planner,
+and the policy decides the assignment rule (``planner.threshold`` and
+``planner.hysteresis`` still apply where the policy uses them).
+
+A scenario may also take place in a region S with obstacles, entrances and
+exits, with targets that come and go (``world``, ``navigation``, ``traffic``,
+``idle``; see :mod:`frontview.scenario._world`). Then ``targets`` may be
+omitted when ``traffic`` brings them. Without ``world`` the team works in the
+open plane, as before.
+
+Perception (optional; default perfect knowledge, the paper's assumption)::
+
+    perception:
+      targets: kalman            # perfect | kalman (frontview.perception.TargetEstimator)
+      sensor: {position_sigma: 0.03, fov_deg: 120}   # TargetSensor fields
+      tracker: {lead_time: 0.0}  # TrackerParams fields
+      observers:                 # fixed observers besides the team's cameras
+        - {position: [0, -1], heading_deg: 90}
+      localization: beacon       # perfect | beacon (frontview.perception.RobotLocalizer)
+      beacons: [[0, 0], [4, 0], [0, 4]]              # required with beacon
+      ranging: {temperature: 20} # RangingModel fields
+      odometry: {slip_sigma: 0.02}                   # OdometryModel fields
+      faults: {multipath_prob: 0.2}                  # FaultGenerator fields
+      detector: {alpha: 0.01}    # FaultDetector fields, or null: plain eq. (6)
+      localizer: {initial_sigma: 0.01}               # the other LocalizerParams fields
 
 Unknown keys are errors (with a "did you mean"), and so is a key given twice.
 """
@@ -56,16 +86,33 @@ from ..controllers.registry import CONTROLLERS
 from ..dynamics.battery import Battery
 from ..dynamics.unicycle import UnicycleLimits
 from ..evaluation import ViewSpec
+from ..perception import (
+    FaultDetector,
+    FaultGenerator,
+    LocalizerParams,
+    OdometryModel,
+    RangingModel,
+    TargetSensor,
+    TrackerParams,
+    make_localizer,
+    make_target_estimator,
+)
+from ..policies.registry import POLICIES, PolicyChoice
 from ..sim.simulator import SimConfig
+from ..sim.visitors import Traffic
+from ..sim.world_mode import IdlePolicy
 from ..targets.base import MotionModel
 from ..targets.registry import MOTION_MODELS
+from ..world.navigation import NavigationParams
+from ..world.region import Region
 from . import _reader as r
+from ._world import WORLD_KEYS, parse_world_sections
 
-__all__ = ["PlannerOptions", "RobotSpec", "Scenario", "parse_scenario"]
+__all__ = ["PerceptionSpec", "PlannerOptions", "RobotSpec", "Scenario", "parse_scenario"]
 
 TOP_KEYS = (
     "name", "description", "seed", "sim", "view", "planner", "controller",
-    "robot_defaults", "robots", "targets",
+    "robot_defaults", "robots", "targets", "policy", *WORLD_KEYS, "perception",
 )
 ROBOT_POSE_KEYS = ("position", "heading_deg", "pan_deg")
 
@@ -154,6 +201,19 @@ class Scenario:
         Robot 0 is "camera 1" in plots.
     targets : tuple of MotionModel
         Target 0 is "target 1" ("Object 1" in the paper) in plots.
+    policy : PolicyChoice or None
+        The team policy named by the ``policy`` key; None: the planner.
+    world : Region or None
+        The region S; None: the open plane.
+    navigation : NavigationParams or None
+        Robot radius and navigator settings in the world (``max_speed`` and
+        ``dt`` are placeholders: the simulator takes the robots' and the sim's).
+    traffic : Traffic or None
+        Targets that come and go, after ``targets``.
+    idle : IdlePolicy or None
+        What released robots do in the world (None: stop).
+    perception : PerceptionSpec or None
+        Estimated perception; None: perfect (the paper's assumption).
     """
 
     name: str
@@ -166,6 +226,12 @@ class Scenario:
     controller: Controller
     robots: tuple[RobotSpec, ...]
     targets: tuple[MotionModel, ...]
+    policy: PolicyChoice | None = None
+    world: Region | None = None
+    navigation: NavigationParams | None = None
+    traffic: Traffic | None = None
+    idle: IdlePolicy | None = None
+    perception: PerceptionSpec | None = None
 
     def __repr__(self) -> str:
         return (
@@ -196,6 +262,22 @@ def _target(data: Any, ctx: r.Context) -> MotionModel:
     cls = _kind_of(data, MOTION_MODELS, ctx)
     values = r.read_fields(cls, data, ctx, extra=("kind",))
     return r.construct(cls, values, data, ctx)
+
+
+def _policy(data: Any, ctx: r.Context) -> PolicyChoice | None:
+    """The ``policy`` key: a registered name, or a mapping with ``kind`` and its options."""
+    if data is None:
+        return None
+    if isinstance(data, str) or not isinstance(data, Mapping):
+        return PolicyChoice(r.choice(data, POLICIES, ctx), POLICIES[str(data)].options())
+    data = r.mapping(data, ctx)
+    if "kind" not in data:
+        raise ctx.key("kind").fail(
+            f"missing required key (expected one of {', '.join(sorted(POLICIES))})"
+        )
+    entry = POLICIES[r.choice(data["kind"], POLICIES, ctx.key("kind"))]
+    values = r.read_fields(entry.options, data, ctx, extra=("kind",))
+    return PolicyChoice(entry.name, r.construct(entry.options, values, data, ctx))
 
 
 def _robot_body(data: Mapping[str, Any], ctx: r.Context, *, extra: tuple[str, ...],
@@ -243,6 +325,139 @@ def _robots(data: Mapping[str, Any], ctx: r.Context) -> tuple[RobotSpec, ...]:
     return tuple(robots)
 
 
+PERCEPTION_KEYS = (
+    "targets", "sensor", "tracker", "observers", "localization", "beacons", "ranging",
+    "odometry", "faults", "detector", "localizer",
+)
+_TARGET_ONLY = ("sensor", "tracker", "observers")
+_BEACON_ONLY = ("beacons", "ranging", "odometry", "faults", "detector", "localizer")
+
+
+@dataclass(frozen=True, kw_only=True)
+class PerceptionSpec:
+    """The ``perception`` section: how the team estimates targets and its own poses.
+
+    Parameters
+    ----------
+    targets : {"perfect", "kalman"}
+    sensor : TargetSensor
+    tracker : TrackerParams
+    observers : tuple of (x, y, heading)
+        Fixed observers besides the team's cameras (heading in radians).
+    localization : {"perfect", "beacon"}
+    beacons : tuple of (x, y)
+    localizer : LocalizerParams
+    """
+
+    targets: str = "perfect"
+    sensor: TargetSensor = field(default_factory=TargetSensor)
+    tracker: TrackerParams = field(default_factory=TrackerParams)
+    observers: tuple[tuple[float, float, float], ...] = ()
+    localization: str = "perfect"
+    beacons: tuple[tuple[float, float], ...] = ()
+    localizer: LocalizerParams = field(default_factory=LocalizerParams)
+
+    def make_estimator(self) -> Any:
+        """A fresh target estimator (a new one per simulator: it keeps tracks)."""
+        if self.targets == "perfect":
+            return make_target_estimator("perfect")
+        est = make_target_estimator("kalman", sensor=self.sensor, tracker=self.tracker)
+        if self.observers:
+            from ..sim.perception_hooks import WithFixedObservers
+
+            return WithFixedObservers(est, self.observers)
+        return est
+
+    def make_localizer(self) -> Any:
+        """A fresh robot localizer."""
+        if self.localization == "perfect":
+            return make_localizer("perfect")
+        return make_localizer("beacon", beacons=self.beacons, params=self.localizer)
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-able summary for trace metadata."""
+        return {"targets": self.targets, "localization": self.localization,
+                "observers": len(self.observers), "beacons": [list(b) for b in self.beacons]}
+
+
+def _observer_pose(item: Any, ctx: r.Context) -> tuple[float, float, float]:
+    item = r.mapping(item, ctx)
+    r.reject_unknown(item, ("position", "heading_deg"), ctx)
+    if "position" not in item:
+        raise ctx.key("position").fail("missing required key (expected a point [x, y])")
+    x, y = r.convert(item["position"], "point", False, ctx.key("position"), degrees=False)
+    heading = r.convert(item.get("heading_deg", 0.0), "number", False, ctx.key("heading_deg"),
+                        degrees=True)
+    if not math.isfinite(heading) or not (math.isfinite(x) and math.isfinite(y)):
+        raise ctx.error("a finite pose", item)
+    return (x, y, heading)
+
+
+def _perception(data: Any, ctx: r.Context) -> PerceptionSpec | None:
+    if data is None:
+        return None
+    data = r.mapping(data, ctx)
+    r.reject_unknown(data, PERCEPTION_KEYS, ctx)
+    targets = r.choice(data.get("targets", "perfect"), ("perfect", "kalman"), ctx.key("targets"))
+    localization = r.choice(data.get("localization", "perfect"), ("perfect", "beacon"),
+                            ctx.key("localization"))
+    for keys, owner, need, have in ((_TARGET_ONLY, "targets", "kalman", targets),
+                                    (_BEACON_ONLY, "localization", "beacon", localization)):
+        stray = [key for key in keys if key in data and have != need]
+        if stray:
+            raise ctx.key(stray[0]).fail(f"only used with {owner}: {need}")
+    values: dict[str, Any] = {"targets": targets, "localization": localization}
+    if "sensor" in data:
+        values["sensor"] = r.read_dataclass(TargetSensor, data["sensor"], ctx.key("sensor"),
+                                            angles=("fov",))
+    if "tracker" in data:
+        values["tracker"] = r.read_dataclass(TrackerParams, data["tracker"], ctx.key("tracker"))
+    if "observers" in data:
+        oc = ctx.key("observers")
+        values["observers"] = tuple(
+            _observer_pose(item, oc.item(i))
+            for i, item in enumerate(r.sequence(data["observers"], oc))
+        )
+    if localization == "beacon":
+        if "beacons" not in data:
+            raise ctx.key("beacons").fail("missing required key (expected a list of points)")
+        beacons = r.convert(data["beacons"], "points", False, ctx.key("beacons"), degrees=False)
+        if not beacons:
+            raise ctx.key("beacons").error("at least one beacon [x, y]", data["beacons"])
+        values["beacons"] = beacons
+        values["localizer"] = _localizer_params(data, ctx)
+    return PerceptionSpec(**values)
+
+
+def _localizer_params(data: Mapping[str, Any], ctx: r.Context) -> LocalizerParams:
+    parts: dict[str, Any] = {}
+    for key, cls in (("ranging", RangingModel), ("odometry", OdometryModel),
+                     ("faults", FaultGenerator)):
+        if key in data:
+            parts[key] = r.read_dataclass(cls, data[key], ctx.key(key))
+    if "detector" in data:
+        dc = ctx.key("detector")
+        if data["detector"] is None:
+            parts["detector"] = None
+        else:
+            raw = r.mapping(data["detector"], dc)
+            det = r.read_fields(FaultDetector, raw, dc, exclude=("start",), extra=("start",))
+            if "start" in raw:
+                det["start"] = r.choice(raw["start"], _STARTS, dc.key("start"))
+            parts["detector"] = r.construct(FaultDetector, det, raw, dc)
+    lc = ctx.key("localizer")
+    raw = r.mapping(data.get("localizer") or {}, lc)
+    own = r.read_fields(LocalizerParams, raw, lc, exclude=(*_LOCALIZER_PARTS, "start"),
+                        extra=("start",))
+    if "start" in raw:
+        own["start"] = r.choice(raw["start"], _STARTS, lc.key("start"))
+    return r.construct(LocalizerParams, {**parts, **own}, raw, lc)
+
+
+_STARTS = ("multistart", "dead-reckoning")
+_LOCALIZER_PARTS = ("ranging", "odometry", "faults", "detector")
+
+
 def parse_scenario(data: Any, *, file: str, source: str | None = None,
                    default_name: str = "scenario") -> Scenario:
     """Validate a loaded YAML document into a :class:`Scenario`.
@@ -280,14 +495,19 @@ def parse_scenario(data: Any, *, file: str, source: str | None = None,
     planner = r.read_dataclass(PlannerOptions, data.get("planner") or {}, ctx.key("planner"))
     controller = _controller(data.get("controller"), ctx.key("controller"))
     robots = _robots(data, ctx)
-    if "targets" not in data:
+    world = parse_world_sections(data, ctx, robots=robots, dt=sim.dt)
+    if "targets" not in data and world["traffic"] is None:
         raise ctx.key("targets").fail("missing required key (expected a list of targets)")
     targets = tuple(
         _target(item, ctx.key("targets").item(i))
-        for i, item in enumerate(r.sequence(data["targets"], ctx.key("targets"), min_len=1))
+        for i, item in enumerate(r.sequence(
+            data.get("targets", []), ctx.key("targets"),
+            min_len=0 if world["traffic"] is not None else 1,
+        ))
     )
     return Scenario(
         name=name, description=description.strip(), source=source or file, seed=seed,
         sim=sim, view=view, planner=planner, controller=controller, robots=robots,
-        targets=targets,
+        targets=targets, policy=_policy(data.get("policy"), ctx.key("policy")), **world,
+        perception=_perception(data.get("perception"), ctx.key("perception")),
     )

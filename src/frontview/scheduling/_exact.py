@@ -41,7 +41,8 @@ class _Tables:
     masks: list[IntArray]  # masks with k bits
     bits: list[IntArray]  # (n_k, k) local indices of those bits, ascending
     subs: list[IntArray]  # (n_k, k) each mask with one bit removed
-    dp_subs: list[IntArray]  # per mask m: submasks of m holding m's lowest bit
+    # (n_k, 2**(k-1)): per mask with k bits, its submasks holding its lowest bit, ascending
+    dp_subs: list[IntArray]
 
 
 @lru_cache(maxsize=EXACT_MAX + 1)
@@ -57,10 +58,13 @@ def _tables(n: int) -> _Tables:
         masks.append(mk)
         bits.append(bk)
         subs.append(mk[:, None] & ~(np.int64(1) << bk))
-    dp_subs = [np.zeros(0, dtype=np.int64)]
-    for m in range(1, 1 << n):
-        low = m & -m
-        dp_subs.append(every[((every & ~m) == 0) & ((every & low) != 0)])
+    dp_subs = [np.zeros((1, 0), dtype=np.int64)]
+    for k in range(1, n + 1):
+        # row i of ``pick`` selects a subset of the k - 1 higher bits; counting i upwards
+        # counts the submasks upwards too, since the bits are in ascending order
+        pick = (np.arange(1 << (k - 1))[:, None] >> np.arange(k - 1)) & 1
+        higher = np.int64(1) << bits[k][:, 1:]  # (n_k, k - 1)
+        dp_subs.append((np.int64(1) << bits[k][:, :1]) + higher @ pick.T.astype(np.int64))
     return _Tables(masks, bits, subs, dp_subs)
 
 
@@ -140,20 +144,22 @@ def _partition(st: _Blocks) -> tuple[IntArray, IntArray]:
     f_min = np.full((c, full), _QMAX + 1, dtype=np.int64)
     choice = np.zeros((c, full), dtype=np.int64)
     rows = np.arange(c)
-    for m in range(1, full):
-        subs = t.dp_subs[m]
-        rest = m ^ subs
-        cnt = f_cnt[:, rest] + 1
+    # masks with k bits only need masks with fewer bits: one level of the DP at a time
+    for k in range(1, n + 1):
+        masks, subs = t.masks[k], t.dp_subs[k]  # (n_k,), (n_k, 2**(k-1))
+        rest = masks[:, None] ^ subs
+        cnt = f_cnt[:, rest] + 1  # (C, n_k, 2**(k-1))
         total = f_sum[:, rest] + q[:, subs]
         low = np.minimum(f_min[:, rest], q[:, subs])
         # one integer orders (fewest groups, largest sum, largest minimum)
         key = (cnt << 45) + ((_SUM_SPAN - total) << 21) + (_MIN_SPAN - low)
         key = np.where(st.feas[:, subs], key, _NO)
-        j = np.argmin(key, axis=1)
-        f_cnt[:, m] = cnt[rows, j]
-        f_sum[:, m] = total[rows, j]
-        f_min[:, m] = low[rows, j]
-        choice[:, m] = subs[j]
+        j = np.argmin(key, axis=2)  # first minimum: the lowest submask on ties
+        best = key.min(axis=2)  # a singleton is always feasible, so best < _NO
+        f_cnt[:, masks] = best >> 45  # the key holds the three values: decode them
+        f_sum[:, masks] = _SUM_SPAN - ((best >> 21) & _SUM_SPAN)
+        f_min[:, masks] = _MIN_SPAN - (best & _MIN_SPAN)
+        choice[:, masks] = subs[np.arange(masks.size), j]
     out_c, out_m = [], []
     left = np.full(c, full - 1, dtype=np.int64)
     for _ in range(n):
@@ -186,7 +192,14 @@ def solve_blocks(
     by_size: dict[int, list[IntArray]] = {}
     for block in blocks:
         by_size.setdefault(len(block), []).append(np.sort(block))
-    states = {n: _init_blocks(np.stack(b), oracle, pairs) for n, b in sorted(by_size.items())}
+    return solve_block_sets({n: np.stack(b) for n, b in by_size.items()}, oracle, pairs)
+
+
+def solve_block_sets(
+    by_size: dict[int, IntArray], oracle: Oracle, pairs: PairTable
+) -> tuple[list[tuple[int, ...]], FloatArray, FloatArray, BoolArray]:
+    """:func:`solve_blocks` for blocks given as one (C, n) matrix per size n, rows ascending."""
+    states = {n: _init_blocks(idx, oracle, pairs) for n, idx in sorted(by_size.items())}
     if not states:
         return [], np.zeros((0, 2)), np.zeros(0), np.zeros(0, dtype=bool)
     _enumerate(states, oracle)
@@ -195,8 +208,10 @@ def solve_blocks(
     for n, st in states.items():
         c, m = _partition(st)
         has_bit = ((m[:, None] >> np.arange(n)) & 1).astype(bool)
-        for row, bits in zip(c.tolist(), has_bit, strict=True):
-            groups.append(tuple(st.idx[row, bits].tolist()))
+        # each group's members first (ascending), then one Python slice per group
+        members = np.sort(np.where(has_bit, st.idx[c], np.iinfo(np.int64).max), axis=1)
+        groups += [tuple(row[:size]) for row, size in
+                   zip(members.tolist(), has_bit.sum(axis=1).tolist(), strict=True)]
         goals.append(st.goal[c, m])
         scores.append(st.score[c, m])
         unique.append(st.feas[c, m])

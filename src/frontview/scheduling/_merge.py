@@ -12,7 +12,7 @@ that is the other's best-ranked partner merges. The globally best-ranked merge
 is always among them, so each round makes progress; rounds repeat until no
 feasible merge is left. Measured on clusters of 9-12 targets this rule leaves
 0.15 groups more than the exact minimum on average, against 0.48 for
-highest-score-first (see ``benchmarks/bench_planning.py``).
+highest-score-first (see ``frontview bench planning``, the ``grouping_gap`` row).
 """
 
 from __future__ import annotations

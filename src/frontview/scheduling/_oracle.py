@@ -20,9 +20,12 @@ from scipy.spatial import cKDTree
 from .._validate import FloatArray
 from ..evaluation import ViewSpec, evaluate
 from ..placement import optimal_positions
+from . import _pair_bound
 
 IntArray = NDArray[np.int64]
 BoolArray = NDArray[np.bool_]
+
+_SCREEN_MIN = 32  # candidate pairs below which PairTable.build skips the pair screen
 
 
 def pair_distance_bound(spec: ViewSpec, threshold: float) -> float:
@@ -78,9 +81,10 @@ class Oracle:
     def place(self, members: IntArray) -> tuple[FloatArray, FloatArray, BoolArray]:
         """Place one camera for each row of ``members`` (B, w), -1 marking padding.
 
-        Rows are bucketed by group size so no call carries more padding than
-        needed (the seed count of the placement grows with the square of the
-        width). Every row must hold at least two targets.
+        Rows are batched by width class (2, 3-4, 5-8, ...): one placement call per
+        class keeps the per-call overhead of the Newton iterations low, while the
+        padding of a row stays below its own size (the seed count of a group grows
+        with the square of its size). Every row must hold at least two targets.
 
         Returns positions (B, 2), scores (B,) and unique flags (B,).
         """
@@ -94,11 +98,17 @@ class Oracle:
         sizes = valid.sum(axis=1)
         # valid entries first, in ascending order, then padding
         packed = np.sort(np.where(valid, members, np.iinfo(np.int64).max), axis=1)
-        for size in np.unique(sizes):
-            rows = np.flatnonzero(sizes == size)
-            idx = packed[rows, :size]
+        width_class = np.ceil(np.log2(sizes)).astype(np.int64)
+        for cls in np.unique(width_class):
+            rows = np.flatnonzero(width_class == cls)
+            width = int(sizes[rows].max())
+            idx = packed[rows, :width]
+            mask = np.arange(width) < sizes[rows, None]
+            # padding repeats the group's first target (masked out of every score)
+            idx = np.where(mask, idx, idx[:, :1])
             batch = optimal_positions(
-                self.targets[idx], self.spec, unique_rtol=self.unique_rtol
+                self.targets[idx], self.spec, mask=None if mask.all() else mask,
+                unique_rtol=self.unique_rtol,
             )
             pos[rows] = batch.positions
             score[rows] = batch.scores
@@ -117,10 +127,13 @@ def find_sorted(keys: IntArray, query: IntArray) -> tuple[BoolArray, IntArray]:
 
 @dataclass(frozen=True)
 class PairTable:
-    """Placements of every target pair within :func:`pair_distance_bound`.
+    """Placements of the target pairs that may share a camera.
 
-    ``keys`` are ``i * K + j`` for ``i < j``, sorted; pairs beyond the bound are
-    absent and count as not score-feasible.
+    ``keys`` are ``i * K + j`` for ``i < j``, sorted. Pairs farther apart than
+    :func:`pair_distance_bound`, or ruled out by
+    :func:`~frontview.scheduling._pair_bound.may_share`, are absent and count as
+    not score-feasible: both tests are proofs, so no pair that could reach the
+    threshold is missing.
     """
 
     n_targets: int
@@ -132,8 +145,12 @@ class PairTable:
     edges: BoolArray  # (P,) score-feasible: may share a camera
 
     @classmethod
-    def build(cls, oracle: Oracle) -> PairTable:
-        """Find the candidate pairs with a k-d tree and place them in one batch."""
+    def build(cls, oracle: Oracle, *, screen: bool = True) -> PairTable:
+        """Find the candidate pairs with a k-d tree, screen them, place them in one batch.
+
+        ``screen=False`` skips :func:`~frontview.scheduling._pair_bound.may_share`
+        (the reference the screened table is tested against).
+        """
         k = oracle.targets.shape[0]
         bound = pair_distance_bound(oracle.spec, oracle.threshold)
         if k >= 2:
@@ -143,6 +160,10 @@ class PairTable:
         else:
             pairs = np.zeros((0, 2), dtype=np.int64)
         pairs = np.sort(pairs, axis=1)
+        # a few pairs cost one placement call either way: screen only when it saves work
+        if screen and len(pairs) >= _SCREEN_MIN:
+            pairs = pairs[_pair_bound.may_share(oracle.targets, pairs, oracle.spec,
+                                                oracle.threshold)]
         keys = pairs[:, 0] * k + pairs[:, 1]
         order = np.argsort(keys)
         pairs, keys = pairs[order], keys[order]

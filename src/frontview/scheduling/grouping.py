@@ -38,7 +38,7 @@ from .._validate import FloatArray, as_points
 from ..errors import InputShapeError, PlanningError
 from ..evaluation import ViewSpec
 from ..placement import UNIQUE_RTOL
-from ._exact import EXACT_MAX, TIE_BREAK, solve_blocks
+from ._exact import EXACT_MAX, TIE_BREAK, solve_block_sets
 from ._merge import merge_groups
 from ._oracle import BoolArray, Oracle, PairTable, pair_distance_bound
 
@@ -201,32 +201,36 @@ def group_targets(
     graph = coo_matrix((np.ones(len(e)), (e[:, 0], e[:, 1])), shape=(k, k))
     n_comp, comp = connected_components(graph, directed=False)
     sizes = np.bincount(comp, minlength=n_comp)
-    members = np.split(np.argsort(comp, kind="stable"), np.cumsum(sizes)[:-1])
     limit = EXACT_MAX if method == "exact" else exact_limit
     if method == "exact" and sizes.max() > EXACT_MAX:
         raise PlanningError(
             f"group_targets: a cluster of {int(sizes.max())} targets exceeds the exact "
             f"search limit {EXACT_MAX}; use method='auto'"
         )
-    if method == "greedy":
-        small = [m for m in members if m.size == 1]
-        large = [m for m in members if m.size > 1]
-    else:
-        small = [m for m in members if m.size <= limit]
-        large = [m for m in members if m.size > limit]
-    groups, goals, scores, unique = solve_blocks(small, oracle, pairs)
-    if large:
-        inside = np.concatenate(large)
+    cut = 1 if method == "greedy" else limit
+    # members of every component, ascending within it; components up to ``cut`` targets
+    # become one (C, n) matrix per size n for the exact search, the others merge greedily
+    order = np.argsort(comp, kind="stable")
+    starts = np.cumsum(sizes) - sizes
+    blocks = {
+        int(n): order[starts[sizes == n][:, None] + np.arange(n)]
+        for n in np.unique(sizes[sizes <= cut])
+    }
+    groups, goals, scores, unique = solve_block_sets(blocks, oracle, pairs)
+    large = sizes > cut
+    if large.any():
+        inside = np.sort(np.flatnonzero(large[comp]))
         labels = np.full(k, -1, dtype=np.int64)
         labels[inside] = np.arange(inside.size)
         labels, m_goal, m_score, m_unique = merge_groups(
             labels, oracle.singleton_goals[inside], oracle.singleton_scores[inside],
             np.ones(inside.size, dtype=bool), oracle, pairs,
         )
-        ids = np.unique(labels[inside])
-        order = np.argsort(labels[inside], kind="stable")
-        merged = np.split(inside[order], np.cumsum(np.bincount(labels[inside])[ids])[:-1])
-        groups = groups + [tuple(np.sort(g).tolist()) for g in merged]
+        ids, counts = np.unique(labels[inside], return_counts=True)
+        by_group = inside[np.lexsort((inside, labels[inside]))].tolist()  # ascending per group
+        ends = np.cumsum(counts).tolist()
+        groups = groups + [tuple(by_group[a:b]) for a, b in zip([0, *ends[:-1]], ends,
+                                                               strict=True)]
         goals = np.concatenate([goals, m_goal[ids]])
         scores = np.concatenate([scores, m_score[ids]])
         unique = np.concatenate([unique, m_unique[ids]])
@@ -236,7 +240,7 @@ def group_targets(
         goals=goals[order],
         scores=scores[order],
         unique=unique[order],
-        exact=all(m.size <= 2 for m in large),
+        exact=bool(np.all(sizes[large] <= 2)),
         n_components=int(n_comp),
         largest_component=int(sizes.max()),
         n_placements=oracle.n_placements,

@@ -4,33 +4,49 @@ Every ``dT`` the simulator calls :meth:`Planner.plan` with the robots and the
 estimated targets (step 1 happens elsewhere). The planner groups the targets
 (step 2, :func:`~frontview.scheduling.grouping.group_targets`), places one
 camera per group, assigns free robots to the goals (step 3, a policy from
-:mod:`frontview.scheduling.assignment`) and releases the rest (step 4 is the
-controllers' job).
+:mod:`frontview.scheduling.assignment`, solved on the robots near the goals by
+:func:`~frontview.scheduling.assignment.assign_nearby`, which gives the full
+problem's answer) and releases the rest (step 4 is the controllers' job).
 
 Short of robots, groups are served in :data:`PRIORITY` order and the targets of
 the others are reported in :attr:`Plan.unobserved`.
+
+The ``placer`` option swaps the placement of steps 2-3 (eq. 4 with eq. 5) for
+another function with the signature of :func:`frontview.optimal_positions`,
+e.g. the region-aware :func:`frontview.world.optimal_positions_in`: every
+placement the grouping makes, singletons included, then comes from it, so the
+groups, their goals, scores and uniqueness all follow the constrained search.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import KW_ONLY, dataclass, field
 from typing import Any
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
-from scipy.sparse import csr_matrix
+from scipy.sparse import coo_matrix, csr_matrix
+from scipy.sparse.csgraph import connected_components
 
 from .._validate import FloatArray, as_points
 from ..errors import InputShapeError, PlanningError
 from ..evaluation import ViewSpec
-from ..placement import UNIQUE_RTOL
-from ._oracle import BoolArray, IntArray
-from .assignment import AssignmentPolicy, AssignmentProblem, make_policy
+from ..placement import UNIQUE_RTOL, PlacementBatch, optimal_positions
+from ._exact import EXACT_MAX, solve_blocks
+from ._merge import merge_groups
+from ._oracle import BoolArray, IntArray, Oracle, PairTable
+from .assignment import AssignmentPolicy, assign_nearby, make_policy
 from .base import Plan
-from .grouping import as_targets, group_targets, validate_grouping_options
+from .grouping import Grouping, as_targets, group_targets, validate_grouping_options
 
-__all__ = ["PRIORITY", "Planner", "incumbents"]
+__all__ = ["PRIORITY", "Placer", "Planner", "incumbents"]
+
+Placer = Callable[..., PlacementBatch]
+"""A placement function: ``placer(targets (B, K, 3), spec, *, mask=(B, K) bool, unique_rtol)``
+returning a :class:`~frontview.placement.PlacementBatch`, like
+:func:`frontview.optimal_positions`."""
 
 PRIORITY = (
     "groups with more targets first, then higher score, then lower group index "
@@ -154,6 +170,14 @@ class Planner:
         Largest cluster solved by exact search (default 8).
     unique_rtol : float, optional
         Uniqueness tolerance of the placement.
+    placer : callable, optional
+        Replaces :func:`frontview.optimal_positions` in every placement of
+        steps 2-3, singletons included (see :data:`Placer`). For a region ``S``,
+        ``functools.partial(frontview.world.optimal_positions_in, S,
+        clearance=r)`` places cameras only at free points, ``r`` from every
+        wall, that see every target of their group; groups whose constrained
+        optimum is below ``threshold`` or not unique are split, as the paper's
+        step 2 prescribes. Default None: the open plane.
 
     Attributes
     ----------
@@ -184,6 +208,7 @@ class Planner:
     grouping: str = "auto"
     exact_limit: int = 8
     unique_rtol: float = UNIQUE_RTOL
+    placer: Placer | None = None
     policy: AssignmentPolicy = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -203,6 +228,10 @@ class Planner:
                 or not ok(value)
             ):
                 raise PlanningError(f"Planner.{name} must be {want}, got {value!r}")
+        if self.placer is not None and not callable(self.placer):
+            raise PlanningError(
+                f"Planner.placer must be a placement function or None, got {self.placer!r}"
+            )
         if isinstance(self.assignment, AssignmentPolicy):
             policy = self.assignment
         elif isinstance(self.assignment, str):
@@ -260,10 +289,13 @@ class Planner:
         energy = _as_energy(energy_used, m)
         if previous is not None and not isinstance(previous, Plan):
             raise PlanningError(f"previous must be a Plan or None, got {type(previous).__name__}")
-        grouping = group_targets(
-            tgt, self.spec, threshold=self.threshold, method=self.grouping,
-            exact_limit=self.exact_limit, unique_rtol=self.unique_rtol,
-        )
+        if self.placer is None:
+            grouping = group_targets(
+                tgt, self.spec, threshold=self.threshold, method=self.grouping,
+                exact_limit=self.exact_limit, unique_rtol=self.unique_rtol,
+            )
+        else:
+            grouping = _group_with_placer(self, tgt)
         n_groups = len(grouping)
         assignment = np.full(n_groups, -1, dtype=np.int64)
         free = np.flatnonzero(avail)
@@ -279,17 +311,12 @@ class Planner:
             row_of[free] = np.arange(free.size)
             held = held[served]
             inc_rows = np.where(held >= 0, row_of[np.maximum(held, 0)], -1)
-            # per component: avoids an (n, G, 2) temporary, the larger cost at M = 1000
-            dx = pos[free, 0, None] - grouping.goals[None, served, 0]
-            dy = pos[free, 1, None] - grouping.goals[None, served, 1]
-            problem = AssignmentProblem(
-                distances=np.sqrt(dx * dx + dy * dy),
-                energy_used=energy[free],
-                incumbent=inc_rows,
+            rows = assign_nearby(
+                self.policy, pos[free, :2], grouping.goals[served], energy[free], inc_rows,
                 hysteresis=float(self.hysteresis),
                 hysteresis_distance=float(self.hysteresis_distance),
             )
-            assignment[served] = free[self.policy.assign(problem)]
+            assignment[served] = free[rows]
         return Plan(
             groups=grouping.groups,
             goals=grouping.goals,
@@ -301,3 +328,98 @@ class Planner:
             exact=grouping.exact,
             policy=self.policy.name,
         )
+
+
+@dataclass
+class _PlacerOracle(Oracle):
+    """The step-2 oracle with every placement, singletons included, from ``placer``."""
+
+    placer: Placer | None = None
+
+    def __post_init__(self) -> None:
+        assert self.placer is not None  # set by _group_with_placer; not user input
+        batch = self.placer(self.targets[:, None, :], self.spec, unique_rtol=self.unique_rtol)
+        self.singleton_goals = np.asarray(batch.positions, dtype=np.float64)
+        self.singleton_scores = np.asarray(batch.scores, dtype=np.float64)
+
+    def place(self, members: IntArray) -> tuple[FloatArray, FloatArray, BoolArray]:
+        """As :meth:`Oracle.place`, through the placer (rows bucketed by group size).
+
+        A group whose open-plane optimum already scores below the threshold
+        cannot reach it under constraints either (the feasible set only
+        shrinks), so it keeps the cheap open-plane result: the step-2 decisions
+        are the same, and the placer runs only on groups that may pass.
+        """
+        assert self.placer is not None
+        b = members.shape[0]
+        pos, score, unique = np.zeros((b, 2)), np.zeros(b), np.zeros(b, dtype=bool)
+        if b == 0:
+            return pos, score, unique
+        valid = members >= 0
+        sizes = valid.sum(axis=1)
+        packed = np.sort(np.where(valid, members, np.iinfo(np.int64).max), axis=1)
+        for size in np.unique(sizes):
+            rows = np.flatnonzero(sizes == size)
+            groups = self.targets[packed[rows, :size]]
+            free = optimal_positions(groups, self.spec, unique_rtol=self.unique_rtol)
+            pos[rows], score[rows], unique[rows] = free.positions, free.scores, free.unique
+            hope = free.scores >= self.threshold
+            if hope.any():
+                batch = self.placer(groups[hope], self.spec, unique_rtol=self.unique_rtol)
+                sub = rows[hope]
+                pos[sub], score[sub], unique[sub] = batch.positions, batch.scores, batch.unique
+        self.n_placements += b
+        return pos, score, unique
+
+
+def _group_with_placer(planner: Planner, tgt: FloatArray) -> Grouping:
+    """:func:`group_targets` with the planner's placer behind every placement.
+
+    The same composition as :func:`~frontview.scheduling.grouping.group_targets`
+    (pair table, components, exact blocks, greedy merge), on an oracle that
+    places through ``planner.placer``. The pair bound of the open plane stays
+    valid: a constrained optimum never scores more than the unconstrained one.
+    """
+    k = tgt.shape[0]
+    if k == 0:
+        return group_targets(tgt, planner.spec, threshold=planner.threshold)
+    oracle = _PlacerOracle(tgt, planner.spec, float(planner.threshold),
+                           float(planner.unique_rtol), placer=planner.placer)
+    pairs = PairTable.build(oracle)
+    e = pairs.pairs[pairs.edges]
+    graph = coo_matrix((np.ones(len(e)), (e[:, 0], e[:, 1])), shape=(k, k))
+    n_comp, comp = connected_components(graph, directed=False)
+    sizes = np.bincount(comp, minlength=n_comp)
+    members = np.split(np.argsort(comp, kind="stable"), np.cumsum(sizes)[:-1])
+    if planner.grouping == "exact" and sizes.max() > EXACT_MAX:
+        raise PlanningError(
+            f"Planner: a cluster of {int(sizes.max())} targets exceeds the exact search "
+            f"limit {EXACT_MAX}; use grouping='auto'"
+        )
+    limit = EXACT_MAX if planner.grouping == "exact" else planner.exact_limit
+    cut = 1 if planner.grouping == "greedy" else limit
+    small = [mb for mb in members if mb.size <= cut]
+    large = [mb for mb in members if mb.size > cut]
+    groups, goals, scores, unique = solve_blocks(small, oracle, pairs)
+    if large:
+        inside = np.concatenate(large)
+        labels = np.full(k, -1, dtype=np.int64)
+        labels[inside] = np.arange(inside.size)
+        labels, m_goal, m_score, m_unique = merge_groups(
+            labels, oracle.singleton_goals[inside], oracle.singleton_scores[inside],
+            np.ones(inside.size, dtype=bool), oracle, pairs,
+        )
+        ids = np.unique(labels[inside])
+        order = np.argsort(labels[inside], kind="stable")
+        merged = np.split(inside[order], np.cumsum(np.bincount(labels[inside])[ids])[:-1])
+        groups = groups + [tuple(np.sort(g).tolist()) for g in merged]
+        goals = np.concatenate([goals, m_goal[ids]])
+        scores = np.concatenate([scores, m_score[ids]])
+        unique = np.concatenate([unique, m_unique[ids]])
+    order = np.argsort([g[0] for g in groups], kind="stable")
+    return Grouping(
+        groups=tuple(groups[i] for i in order), goals=goals[order], scores=scores[order],
+        unique=unique[order], exact=all(mb.size <= 2 for mb in large),
+        n_components=int(n_comp), largest_component=int(sizes.max()),
+        n_placements=oracle.n_placements,
+    )

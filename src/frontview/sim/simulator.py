@@ -24,6 +24,23 @@ functions (:func:`frontview.dynamics.unicycle_step`,
 :func:`frontview.controllers.pan_step`, :func:`frontview.dynamics.energy_draw`),
 with no Python loop over robots or targets. Target paths are sampled in full
 before the loop. The same seed gives the same trace, bit for bit.
+
+Perception (:mod:`frontview.perception`): every ``dt`` a ``localizer`` turns
+the true robot poses into the robots' own estimates, which the planner and the
+controller use (the commands still move the true robots); before each target
+estimate an estimator with an ``observe_from`` hook learns where the cameras
+are. Both default to perfect knowledge, the paper's assumption, and draw from
+a random stream of their own, so runs with the defaults are unchanged. The
+trace records the estimates beside the truth.
+
+In a region S (``world``, a :class:`frontview.world.Region`), robots are driven
+by a :class:`frontview.world.Navigator` around obstacles and each other,
+evaluations need a clear line of sight and the target in the image at the
+actual pan angle, released robots follow an :class:`IdlePolicy`, and
+``traffic`` (:class:`frontview.sim.visitors.Traffic`) adds targets that enter
+and leave through the region's doorways: the estimator and the planner see
+only the targets present, and the trace marks them in ``active``. See
+:mod:`frontview.sim.world_mode`. Without a world none of this runs.
 """
 
 from __future__ import annotations
@@ -41,12 +58,20 @@ from ..controllers.base import Controller
 from ..controllers.pan import aim_points, pan_step
 from ..dynamics.battery import Battery, energy_draw
 from ..dynamics.unicycle import UnicycleLimits, initial_state, unicycle_step
-from ..evaluation import ViewSpec, evaluate
+from ..evaluation import ViewSpec, _evaluate_pairs
+from ..perception.localizer import PerfectLocalizer
 from ..placement import optimal_positions
 from ..rng import Seed, make_rng
 from ..targets.base import MotionModel
+from ..world.navigation import NavigationParams
+from ..world.placement import optimal_positions_in
+from ..world.region import Region
+from ..world.visibility import evaluate_in_view
 from .estimator import Estimator, GroundTruth
+from .perception_hooks import Localizer, believed_state, feed_observers, reset_state
 from .trace import Trace
+from .visitors import Traffic
+from .world_mode import IdlePolicy, WorldDriver, default_navigation
 
 __all__ = ["GOAL_MOTIONS", "PlanLike", "PlannerLike", "SimConfig", "Simulator"]
 
@@ -194,9 +219,28 @@ class Simulator:
     pans : array_like, shape (M,), optional
         Initial pan angles (world frame); default the headings.
     estimator : Estimator, optional
-        Default :class:`GroundTruth`.
+        Default :class:`GroundTruth`. One with an ``observe_from`` hook
+        (:class:`frontview.perception.TargetEstimator`) is told before every
+        estimate where the cameras are (true poses with the pan as heading) and
+        where their robots believe they are.
+    localizer : Localizer, optional
+        Estimates the robot poses every ``dt`` from the true ones
+        (:class:`frontview.perception.RobotLocalizer`); the planner and the
+        controller use the estimates, the commands move the true robots.
+        Default :class:`frontview.perception.PerfectLocalizer`. In a world the
+        navigator still steers with the true poses.
     meta : dict, optional
         Extra JSON-able entries for :attr:`Trace.meta` (e.g. the scenario name).
+    world : Region, optional
+        The region S; default None, the open plane. The planner should place
+        inside it too (``Planner(placer=...)``; the scenario builder does so).
+    navigation : NavigationParams, optional
+        Robot radius and navigator settings in a world (its ``max_speed`` and
+        ``dt`` come from ``limits`` and ``config``); default a 0.05 m radius.
+    traffic : Traffic, optional
+        Targets that come and go through the world's doorways, after ``targets``.
+    idle : IdlePolicy, optional
+        What released robots do in a world; default ``IdlePolicy("stop")``.
 
     Examples
     --------
@@ -237,6 +281,11 @@ class Simulator:
         pans: Any = None,
         estimator: Estimator | None = None,
         meta: dict[str, Any] | None = None,
+        localizer: Localizer | None = None,
+        world: Region | None = None,
+        navigation: NavigationParams | None = None,
+        traffic: Traffic | None = None,
+        idle: IdlePolicy | None = None,
     ) -> None:
         if not isinstance(spec, ViewSpec):
             raise TypeError(f"spec must be a ViewSpec, got {spec!r}")
@@ -248,8 +297,13 @@ class Simulator:
         if poses.shape[0] == 0:
             raise ValueError("robots must hold at least one pose")
         self.targets = tuple(targets)
-        if not self.targets or not all(isinstance(m, MotionModel) for m in self.targets):
+        if not all(isinstance(m, MotionModel) for m in self.targets) or not (
+            self.targets or traffic is not None
+        ):
             raise ValueError("targets must be a non-empty sequence of MotionModel")
+        self._check_world(world, navigation, traffic, idle)
+        self.world, self.traffic = world, traffic
+        self.navigation, self.idle = navigation, idle
         m = poses.shape[0]
         self.spec = spec
         self.planner = planner
@@ -266,15 +320,30 @@ class Simulator:
             if self.pans.shape != (m,) or not np.all(np.isfinite(self.pans)):
                 raise ValueError(f"pans must be {m} finite angles, got {pans!r}")
         self.estimator: Estimator = GroundTruth() if estimator is None else estimator
+        self.localizer: Localizer = PerfectLocalizer() if localizer is None else localizer
+        if not isinstance(self.localizer, Localizer):
+            raise TypeError(f"localizer must have update(t, true_poses, rng), got {localizer!r}")
         self.meta = dict(meta or {})
         self.timing: dict[str, float] = {}
+
+    @staticmethod
+    def _check_world(world: Any, navigation: Any, traffic: Any, idle: Any) -> None:
+        for name, value, kind in (("world", world, Region),
+                                  ("navigation", navigation, NavigationParams),
+                                  ("traffic", traffic, Traffic), ("idle", idle, IdlePolicy)):
+            if value is not None and not isinstance(value, kind):
+                raise TypeError(f"{name} must be a {kind.__name__} or None, got {value!r}")
+            if value is not None and world is None and name != "world":
+                raise ValueError(f"{name} needs a world (a Region) to act in")
+        if traffic is not None:
+            traffic.check(world)
 
     @property
     def n_robots(self) -> int:
         """M."""
         return int(self.poses.shape[0])
 
-    def _meta(self, seed: Seed) -> dict[str, Any]:
+    def _meta(self, seed: Seed, driver: WorldDriver | None = None) -> dict[str, Any]:
         spec = self.spec
         controller = {k: v for k, v in vars(self.controller).items() if not k.startswith("_")}
         meta: dict[str, Any] = {
@@ -292,6 +361,9 @@ class Simulator:
             "seed": seed if isinstance(seed, int) else None,
             "indexing": "robots and targets from 0 in arrays; camera i+1 in plots",
         }
+        if driver is not None:
+            meta.update(driver.meta())
+            meta["traffic"] = None if self.traffic is None else self.traffic.to_dict()
         meta.update(self.meta)
         return meta
 
@@ -310,6 +382,9 @@ class Simulator:
         cfg, lim = self.config, self.limits
         rng = make_rng(seed)
         target_rng, estimate_rng = rng.spawn(2)
+        # a third child: the first two (and so every existing seed's run) stay as they were
+        (localize_rng,) = rng.spawn(1)
+        reset_state(self.estimator, self.localizer)
         n_steps, per_plan, dt = cfg.n_steps, cfg.steps_per_plan, cfg.dt
         m, k = self.n_robots, len(self.targets)
         times = np.arange(n_steps + 1, dtype=np.float64) * dt
@@ -317,7 +392,19 @@ class Simulator:
             [mod.sample(times, r) for mod, r in
              zip(self.targets, target_rng.spawn(k), strict=True)],
             axis=1,
-        )  # (T, K, 3)
+        ) if k else np.zeros((n_steps + 1, 0, 3))  # (T, K, 3)
+        if self.traffic is not None and self.world is not None:
+            # the visitors' streams branch off after the fixed targets' ones
+            visits = self.traffic.sample(self.world, times, seed=target_rng.spawn(1)[0])
+            paths = np.concatenate([paths, visits.poses], axis=1)
+            k = paths.shape[1]
+        present_at = ~np.isnan(paths[..., 0])  # (T, K): who is in S at each step
+        driver = None
+        if self.world is not None:
+            driver = WorldDriver(
+                self.world, self.navigation or default_navigation(lim, dt), lim, dt,
+                self.spec, self.idle or IdlePolicy(), self.poses,
+            )
 
         rec_idx = np.unique(np.append(np.arange(0, n_steps + 1, cfg.record_every), n_steps))
         n_rec = rec_idx.size
@@ -330,6 +417,9 @@ class Simulator:
             "energy": np.empty((n_rec, m)),
             "distance": np.empty((n_rec, m)),
             "available": np.empty((n_rec, m), dtype=bool),
+            "active": present_at[rec_idx],
+            "robots_estimated": np.empty((n_rec, m, 3)),
+            "targets_estimated": np.empty((n_rec, k, 3)),
         }
         plan_times: list[float] = []
 
@@ -350,46 +440,72 @@ class Simulator:
         j = 0
         for i in range(n_steps + 1):
             tgt = paths[i]
+            present = present_at[i]
+            believed = np.asarray(
+                self.localizer.update(float(times[i]), state[:, :3], localize_rng),
+                dtype=np.float64,
+            )
             if i % per_plan == 0:
                 tic = time.perf_counter()
-                estimate = np.asarray(self.estimator.estimate(float(times[i]), tgt, estimate_rng))
+                feed_observers(self.estimator, state, pan, believed, alive, int(present.sum()))
+                # the estimator and the planner see only the targets present in S
+                seen_now = np.asarray(
+                    self.estimator.estimate(float(times[i]), tgt[present], estimate_rng)
+                )
                 plan = self.planner.plan(
-                    state[:, :3], estimate, available=alive.copy(), energy_used=energy.copy(),
+                    believed, seen_now, available=alive.copy(), energy_used=energy.copy(),
                     previous=previous,
                 )
                 goals = np.array(plan.robot_goals(), dtype=np.float64)
-                observer = np.asarray(plan.observer(), dtype=np.int64)
+                observer = np.full(k, -1, dtype=np.int64)
+                observer[present] = np.asarray(plan.observer(), dtype=np.int64)
+                estimate = np.full((k, 3), np.nan)
+                estimate[present] = seen_now
                 goals[~alive] = np.nan
+                if driver is not None:
+                    driver.learn(seen_now)
+                    goals = driver.idle_goals(state[:, :2], goals, alive)
                 if extrapolate:
                     goal_vel = self._goal_velocities(estimate, last_estimate, observer, goals)
                 last_estimate, previous = estimate, plan
                 plan_times.append(float(times[i]))
                 plan_s += time.perf_counter() - tic
             tic = time.perf_counter()
-            # a robot with an empty battery observes nothing, whatever the plan said
-            seen = np.where(observer >= 0, alive[np.maximum(observer, 0)], False)
+            # a robot with an empty battery observes nothing, whatever the plan said,
+            # and nobody observes a target that has left
+            seen = np.where(observer >= 0, alive[np.maximum(observer, 0)], False) & present
             obs = np.where(seen, observer, -1)
             pan = pan_step(pan, state, aim_points(tgt, obs, m), lim.max_pan_rate, dt)
             if i == rec_idx[j]:
-                self._record(rec, j, state, pan, goals, obs, tgt, energy, distance, alive)
+                rec["robots_estimated"][j] = believed
+                rec["targets_estimated"][j] = last_estimate if last_estimate is not None else np.nan
+                self._record(rec, j, state, pan, goals, obs, tgt, energy, distance, alive,
+                             present)
                 j += 1
             if i < n_steps:
-                command = self.controller.command(state, goals, goal_vel, lim)
-                step = unicycle_step(state, command, lim, dt, halt=~alive)
-                state = step.state
-                draw = energy_draw(step.distance, step.turned, dt, self.battery)
+                if driver is None:
+                    command = self.controller.command(
+                        believed_state(state, believed), goals, goal_vel, lim)
+                    step = unicycle_step(state, command, lim, dt, halt=~alive)
+                    state, moved, turned = step.state, step.distance, step.turned
+                else:  # the navigator's velocity replaces the controller (world_mode)
+                    state, moved, turned = driver.step(state, goals, alive, dt)
+                draw = energy_draw(moved, turned, dt, self.battery)
                 energy = np.minimum(energy + np.where(alive, draw, 0.0), capacity)
-                distance += step.distance
+                distance += moved
                 alive = energy < capacity
                 if extrapolate:
                     goals = goals + goal_vel * dt
+                    if driver is not None:  # a goal drifting with its targets stays in S
+                        goals = driver.keep_free(goals)
             step_s += time.perf_counter() - tic
             if progress is not None and (i % report_every == 0 or i == n_steps):
                 progress(i / n_steps)
 
         tic = time.perf_counter()
         rec_targets = paths[rec_idx]
-        best, best_pos = self._single_camera(rec_targets)
+        best, best_pos = self._single_camera(rec_targets, rec["active"], rec_idx, per_plan,
+                                             driver)
         post_s = time.perf_counter() - tic
         self.timing = {
             "plan_s": plan_s, "step_s": step_s, "single_camera_s": post_s,
@@ -398,7 +514,7 @@ class Simulator:
         return Trace(
             t=times[rec_idx], targets=rec_targets, single_camera_best=best,
             single_camera_goal=best_pos, plan_times=np.array(plan_times),
-            meta=self._meta(seed), **rec,
+            meta=self._meta(seed, driver), **rec,
         )
 
     def _goal_velocities(
@@ -410,6 +526,7 @@ class Simulator:
         if last is None or last.shape != estimate.shape:
             return np.zeros((m, 2))
         vel = (estimate[:, :2] - last[:, :2]) / self.config.plan_dt
+        vel[np.isnan(vel)] = 0.0  # a target that entered or left since the last plan
         seen = observer >= 0
         idx = observer[seen]
         count = np.maximum(np.bincount(idx, minlength=m), 1)
@@ -423,7 +540,7 @@ class Simulator:
     def _record(
         self, rec: dict[str, np.ndarray], j: int, state: FloatArray, pan: FloatArray,
         goals: FloatArray, obs: np.ndarray, tgt: FloatArray, energy: FloatArray,
-        distance: FloatArray, alive: np.ndarray,
+        distance: FloatArray, alive: np.ndarray, present: np.ndarray,
     ) -> None:
         m = state.shape[0]
         rec["robots"][j, :, :3] = state[:, :3]
@@ -436,29 +553,69 @@ class Simulator:
         seen = obs >= 0
         who = obs[seen]
         pos = state[who, :2]
-        each = np.asarray(evaluate(pos, tgt[seen], self.spec), dtype=np.float64).reshape(-1)
-        if self.spec.fov is not None:
+        if self.world is not None:  # occlusion, and the image at the actual pan
+            cams = np.column_stack([pos, pan[who]])
+            each = np.asarray(evaluate_in_view(cams, tgt[seen], self.spec, self.world),
+                              dtype=np.float64).reshape(-1)
+        else:
+            # the kernel of evaluate(): these arrays are ours and finite, no need to check
+            each = _evaluate_pairs(pos, tgt[seen], self.spec)
+        if self.spec.fov is not None and self.world is None:
             bearing = np.arctan2(tgt[seen, 1] - pos[:, 1], tgt[seen, 0] - pos[:, 0])
             off = np.remainder(bearing - pan[who] + math.pi, _TWO_PI) - math.pi
             each = np.where(np.abs(off) <= 0.5 * self.spec.fov + 1e-9, each, 0.0)
         target_eval = np.zeros(tgt.shape[0])
         target_eval[seen] = each
+        target_eval[~present] = np.nan
         rec["target_eval"][j] = target_eval
         cam = np.ones(m)
         np.multiply.at(cam, who, each)
         cam[np.bincount(who, minlength=m) == 0] = np.nan
         rec["camera_eval"][j] = cam
 
-    def _single_camera(self, targets: FloatArray) -> tuple[FloatArray, FloatArray]:
-        """Eq. (5) at the eq. (4) optimum for all targets, per sample (NaN if K is too large)."""
-        n, k = targets.shape[:2]
-        if k > self.config.single_camera_max_targets:
-            return np.full(n, np.nan), np.full((n, 2), np.nan)
-        scores, positions = np.empty(n), np.empty((n, 2))
-        for lo in range(0, n, _PLACEMENT_CHUNK):
-            batch = optimal_positions(targets[lo:lo + _PLACEMENT_CHUNK], self.spec)
-            scores[lo:lo + _PLACEMENT_CHUNK] = batch.scores
-            positions[lo:lo + _PLACEMENT_CHUNK] = batch.positions
+    def _single_camera(
+        self, targets: FloatArray, active: np.ndarray, steps: np.ndarray, per_plan: int,
+        driver: WorldDriver | None,
+    ) -> tuple[FloatArray, FloatArray]:
+        """Eq. (5) at the eq. (4) optimum of the targets present, per sample.
+
+        NaN where no target, or more than ``single_camera_max_targets``, is
+        present. In a world the optimum is the region-aware one (free points in
+        view of every target); it costs milliseconds per sample, so it is
+        computed at the first sample of every planning interval and held
+        until the next.
+        """
+        n = targets.shape[0]
+        scores, positions = np.full(n, np.nan), np.full((n, 2), np.nan)
+        count = active.sum(axis=1)
+        todo = (count >= 1) & (count <= self.config.single_camera_max_targets)
+        if driver is not None:
+            bucket = steps // per_plan
+            todo &= np.concatenate([[True], bucket[1:] != bucket[:-1]])
+        rows = np.flatnonzero(todo)
+        if rows.size == 0:
+            return scores, positions
+        # the present targets first in each row, padded with a copy of the first one
+        width = int(count[rows].max())
+        order = np.argsort(~active[rows], axis=1, kind="stable")[:, :width]
+        mask = np.take_along_axis(active[rows], order, axis=1)
+        packed = np.take_along_axis(targets[rows], order[..., None], axis=1)
+        packed = np.where(mask[..., None], packed, packed[:, :1])
+        full = bool(mask.all())
+        for lo in range(0, rows.size, _PLACEMENT_CHUNK):
+            sl = slice(lo, lo + _PLACEMENT_CHUNK)
+            sub = None if full else mask[sl]
+            if driver is None or self.world is None:
+                batch = optimal_positions(packed[sl], self.spec, mask=sub)
+            else:
+                batch = optimal_positions_in(self.world, packed[sl], self.spec, mask=sub,
+                                             clearance=driver.clearance)
+            scores[rows[sl]] = batch.scores
+            positions[rows[sl]] = batch.positions
+        if driver is not None:  # hold each planning step's value until the next
+            last = np.maximum.accumulate(np.where(todo, np.arange(n), -1))
+            ok = (last >= 0) & (count >= 1) & (count <= self.config.single_camera_max_targets)
+            src = np.maximum(last, 0)
+            scores = np.where(ok, scores[src], np.nan)
+            positions = np.where(ok[:, None], positions[src], np.nan)
         return scores, positions
-
-

@@ -2,6 +2,11 @@
 
 Robots (cameras) and targets are numbered from 0 in every array; plots, file
 names and the paper number them from 1, so camera 1 is ``robots[:, 0]``.
+
+In a world with targets that come and go (:mod:`frontview.sim.visitors`), K
+counts every target that appears during the run; :attr:`Trace.active` says
+which are present at each sample, and an absent target has NaN pose and
+evaluation and no observer.
 """
 
 from __future__ import annotations
@@ -33,7 +38,13 @@ TRACE_ARRAYS = (
     "distance",
     "available",
     "plan_times",
+    "active",
+    "robots_estimated",
+    "targets_estimated",
 )
+
+#: arrays a trace file may lack (written by older versions); see :meth:`Trace.load`
+OPTIONAL_ARRAYS = ("active", "robots_estimated", "targets_estimated")
 
 
 @dataclass(frozen=True, kw_only=True, repr=False)
@@ -47,7 +58,7 @@ class Trace:
     robots : ndarray, shape (T, M, 4)
         ``x, y, heading, pan`` of each robot (m, rad; pan in the world frame).
     targets : ndarray, shape (T, K, 3)
-        True target poses ``x, y, phi``.
+        True target poses ``x, y, phi``; NaN while a target is absent.
     goals : ndarray, shape (T, M, 2)
         Each robot's current goal; NaN when it has none (released, or its
         battery is empty).
@@ -58,7 +69,8 @@ class Trace:
         for a target outside the field of view at the actual pan, when the
         view spec has one); NaN when it observes none.
     target_eval : ndarray, shape (T, K)
-        Eq. (3) of target k from its observer's actual pose; 0 when unobserved.
+        Eq. (3) of target k from its observer's actual pose; 0 when unobserved,
+        NaN while absent. In a world, 0 where the line of sight is blocked.
     single_camera_best : ndarray, shape (T,)
         The best evaluation one camera could have of all targets at once
         (eq. 5 at the optimum of eq. 4): the top plots of Figs. 5 and 7. NaN
@@ -74,9 +86,24 @@ class Trace:
         False once a robot's battery is empty.
     plan_times : ndarray, shape (P,)
         Times of the planning steps (every ``dT``).
+    active : ndarray of bool, shape (T, K)
+        Whether target k is present in S at each sample; default (and in runs
+        without a world) all True where the pose is finite.
+    robots_estimated : ndarray, shape (T, M, 3)
+        The robots' own estimates of ``x, y, heading`` (the localizer's, made
+        every step): what the planner and the controller used. Default (and
+        with perfect localization) ``robots[..., :3]``.
+    targets_estimated : ndarray, shape (T, K, 3)
+        The estimate of each target from the latest planning step (held
+        between planning steps: what the planner used); NaN while a target is
+        absent. At a planning step it is compared with the truth by
+        :func:`frontview.metrics.target_position_rmse`. Default (and with
+        perfect perception at the planning steps) ``targets``.
     meta : dict
         JSON-able description: scenario name, ``dt``, ``plan_dt``,
-        ``threshold``, the view spec, controller, seed and so on.
+        ``threshold``, the view spec, controller, seed and so on; in a world
+        also ``world`` (:meth:`frontview.world.Region.to_mapping`) and
+        ``navigation`` (the robots' ``radius`` and the navigator's settings).
     """
 
     t: FloatArray
@@ -92,10 +119,21 @@ class Trace:
     distance: FloatArray
     available: np.ndarray
     plan_times: FloatArray
+    active: np.ndarray | None = None
+    robots_estimated: FloatArray | None = None
+    targets_estimated: FloatArray | None = None
     meta: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         n_t = len(self.t)
+        if self.active is None:
+            present = np.isfinite(np.asarray(self.targets)[..., 0])
+            object.__setattr__(self, "active", present)
+        # traces without perception (older files, perfect runs) believed the truth
+        if self.robots_estimated is None:
+            object.__setattr__(self, "robots_estimated", np.asarray(self.robots)[..., :3].copy())
+        if self.targets_estimated is None:
+            object.__setattr__(self, "targets_estimated", np.array(self.targets, copy=True))
         for name in TRACE_ARRAYS:
             if name == "plan_times":
                 continue
@@ -105,6 +143,18 @@ class Trace:
                     f"Trace.{name} must be an array with {n_t} samples, got shape "
                     f"{np.shape(arr)}"
                 )
+        want = np.shape(self.targets)[:2]
+        act = np.asarray(self.active)
+        if act.shape != want or act.dtype != bool:
+            raise ValueError(
+                f"Trace.active must be a bool array of shape {want}, got "
+                f"{act.dtype} of shape {act.shape}"
+            )
+        for name, like in (("robots_estimated", (*np.shape(self.robots)[:2], 3)),
+                           ("targets_estimated", np.shape(self.targets))):
+            if np.shape(getattr(self, name)) != tuple(like):
+                raise ValueError(f"Trace.{name} must have shape {tuple(like)}, got "
+                                 f"{np.shape(getattr(self, name))}")
 
     @property
     def n_robots(self) -> int:
@@ -115,6 +165,21 @@ class Trace:
     def n_targets(self) -> int:
         """K, the number of targets."""
         return int(self.targets.shape[1])
+
+    @property
+    def present(self) -> np.ndarray:
+        """:attr:`active` as an array (never None), shape (T, K)."""
+        return np.asarray(self.active, dtype=bool)
+
+    @property
+    def world(self) -> Any:
+        """The :class:`frontview.world.Region` the run took place in, or None (open plane)."""
+        data = self.meta.get("world")
+        if data is None:
+            return None
+        from ..world.region import Region
+
+        return Region.from_mapping(data, where="meta.world")
 
     @property
     def threshold(self) -> float:
@@ -178,10 +243,11 @@ class Trace:
         Trace(name='example', samples=2, t=0..0.1 s, robots=1, targets=1)
         """
         with np.load(path, allow_pickle=False) as data:
-            missing = [n for n in (*TRACE_ARRAYS, "meta_json") if n not in data.files]
+            missing = [n for n in (*TRACE_ARRAYS, "meta_json")
+                       if n not in data.files and n not in OPTIONAL_ARRAYS]
             if missing:
                 raise ValueError(f"{os.fspath(path)} is not a frontview trace: missing {missing}")
-            arrays = {name: data[name] for name in TRACE_ARRAYS}
+            arrays = {name: data[name] for name in TRACE_ARRAYS if name in data.files}
             meta = json.loads(str(data["meta_json"]))
         return cls(**arrays, meta=meta)
 

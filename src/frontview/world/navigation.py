@@ -207,12 +207,15 @@ class Navigator:
         """Whether a robot centred at p can move straight to q without touching a wall."""
         return ~segments_cross(p, q, self._body_edges)
 
-    def step(self, positions: Any) -> FloatArray:
+    def step(self, positions: Any, *, max_speed: Any = None) -> FloatArray:
         """Safe velocities for this step; call ``set_goals`` first.
 
         Parameters
         ----------
         positions : array_like, shape (M, 2)
+        max_speed : float or array_like, shape (M,), optional
+            Per-robot speed limits for this step (each > 0); default
+            ``params.max_speed`` for every robot.
 
         Returns
         -------
@@ -223,6 +226,11 @@ class Navigator:
         if m != len(self.goals):
             raise PlanningError(f"step got {m} robots but goals were set for {len(self.goals)}")
         prm = self.params
+        vmax = np.broadcast_to(
+            np.asarray(prm.max_speed if max_speed is None else max_speed, dtype=float), (m,)
+        )
+        if not np.all(np.isfinite(vmax) & (vmax > 0)):
+            raise PlanningError(f"max_speed must be finite and > 0, got {vmax.tolist()!r}")
         self._advance(p)
         target = np.array([self.paths[i][self.index[i]] for i in range(m)])
         hidden = ~self._clear(p, target)
@@ -230,19 +238,19 @@ class Navigator:
             self._plan(p, np.flatnonzero(hidden))
             self._advance(p)
             target = np.array([self.paths[i][self.index[i]] for i in range(m)])
-        vp = preferred_velocities(p, target, prm.max_speed, dt=prm.dt)
+        vp = preferred_velocities(p, target, vmax, dt=prm.dt)
         # right-hand rule against deadlocks: a robot that wants to move but has been
         # held still for a while sidesteps to its right for a while
         detour = self._detour > 0
         vp[detour] = vp[detour] @ np.array([[0.0, -1.0], [1.0, 0.0]])
         v = safe_velocities(
-            p, vp, prm.radius, prm.max_speed, self.world, dt=prm.dt, velocities=self.velocities,
+            p, vp, prm.radius, vmax, self.world, dt=prm.dt, velocities=self.velocities,
             time_horizon=prm.time_horizon, obstacle_time_horizon=prm.obstacle_time_horizon,
             max_neighbors=prm.max_neighbors, max_edges=prm.max_edges,
         )
         self.velocities = v
-        wants = np.hypot(*vp.T) > 0.5 * prm.max_speed
-        held = wants & (np.hypot(*v.T) < _STUCK_SPEED * prm.max_speed)
+        wants = np.hypot(*vp.T) > 0.5 * vmax
+        held = wants & (np.hypot(*v.T) < _STUCK_SPEED * vmax)
         self._held = np.where(held, self._held + 1, 0)
         start = (self._held >= _STUCK_STEPS) & ~detour
         self._detour = np.where(start, _DETOUR_STEPS, np.maximum(self._detour - 1, 0))

@@ -169,12 +169,40 @@ class Roadmap:
             raise PlanningError(
                 f"starts and goals must both have shape (M, 2), got {s0.shape} and {g0.shape}"
             )
-        m, v = len(s0), len(self.nodes)
+        m = len(s0)
         if m == 0:
             return []
         # points too close to a wall join the graph at their nearest point with clearance
         s = self.world.nearest_free(s0, clearance=self.clearance)
         g = self.world.nearest_free(g0, clearance=self.clearance)
+        # a goal in plain view is reached straight (the shortest path, and what Dijkstra
+        # would return): only the others need the graph, which is what a robot tracking a
+        # goal that moves a little every step saves
+        direct = self._visible(s, g)
+        chains: list[list[int] | None] = [[] if ok else None for ok in direct]
+        rest = np.flatnonzero(~direct)
+        if rest.size:
+            for r, nodes in zip(rest.tolist(), self._chains(s[rest], g[rest]), strict=True):
+                chains[r] = nodes
+        paths = []
+        for i in range(m):
+            chain = chains[i]
+            if chain is None:
+                paths.append(Path(s0[i][None].copy(), math.inf, False))
+                continue
+            pts = np.concatenate([s[None, i], self.nodes[chain], g[None, i]])
+            if not np.array_equal(s[i], s0[i]):
+                pts = np.concatenate([s0[None, i], pts])
+            keep = np.ones(len(pts), dtype=bool)
+            keep[1:] = np.any(pts[1:] != pts[:-1], axis=1)
+            pts = pts[keep]
+            length = float(np.hypot(*np.diff(pts, axis=0).T).sum())
+            paths.append(Path(pts, length, True))
+        return paths
+
+    def _chains(self, s: FloatArray, g: FloatArray) -> list[list[int] | None]:
+        """Roadmap nodes on the shortest path of each start-goal pair (None: unreachable)."""
+        m, v = len(s), len(self.nodes)
         rows, cols, wts = [self._pairs[0]], [self._pairs[1]], [self._pairs[2]]
         if v:
             si, ni = np.repeat(np.arange(m), v), np.tile(np.arange(v), m)
@@ -186,10 +214,6 @@ class Roadmap:
             rows.append(ni[seen])
             cols.append(v + m + si[seen])
             wts.append(np.hypot(*(self.nodes[ni[seen]] - g[si[seen]]).T))
-        direct = self._visible(s, g)
-        rows.append(v + np.flatnonzero(direct))
-        cols.append(v + m + np.flatnonzero(direct))
-        wts.append(np.hypot(*(s[direct] - g[direct]).T))
         # starts only leave and goals only receive, so robot i's path cannot pass
         # through another robot's start or goal
         n = v + 2 * m
@@ -200,25 +224,17 @@ class Roadmap:
         dist, pred = dijkstra(
             graph, directed=True, indices=v + np.arange(m), return_predecessors=True
         )
-        paths = []
+        out: list[list[int] | None] = []
         for i in range(m):
             goal_node = v + m + i
             if not np.isfinite(dist[i, goal_node]):
-                paths.append(Path(s0[i][None].copy(), math.inf, False))
+                out.append(None)
                 continue
             chain = [goal_node]
             while chain[-1] != v + i:
                 chain.append(int(pred[i, chain[-1]]))
-            chain.reverse()
-            pts = np.concatenate([s[None, i], self.nodes[[c for c in chain[1:-1]]], g[None, i]])
-            if not np.array_equal(s[i], s0[i]):
-                pts = np.concatenate([s0[None, i], pts])
-            keep = np.ones(len(pts), dtype=bool)
-            keep[1:] = np.any(pts[1:] != pts[:-1], axis=1)
-            pts = pts[keep]
-            length = float(np.hypot(*np.diff(pts, axis=0).T).sum())
-            paths.append(Path(pts, length, True))
-        return paths
+            out.append(chain[-2:0:-1])  # the nodes between start and goal, in order
+        return out
 
 
 def _reflex_corners(space: Any) -> FloatArray:

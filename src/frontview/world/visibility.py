@@ -188,7 +188,9 @@ class Viewsheds:
         n_bins = 1 << max(4, math.ceil(math.log2(8 * v)))
         lo = -math.pi + TWO_PI * np.arange(n_bins + 1) / n_bins
         # local wedge index j in [-1, V-1]; -1 is "before the first bearing" (the wrap wedge)
-        start = np.stack([np.searchsorted(a, lo, side="right") - 1 for a in ang])  # (K, nb+1)
+        start = np.stack([np.searchsorted(a, lo, side="right") - 1 for a in ang]) if k else (
+            np.zeros((0, n_bins + 1), dtype=np.intp)
+        )  # (K, nb+1)
         self._n_bins = n_bins
         self._bin_lo = lo
         self._bin_scale = n_bins / TWO_PI
@@ -287,6 +289,8 @@ def line_of_sight(
     if method not in ("auto", "segments", "viewshed"):
         raise ValueError(f"method must be 'auto', 'segments' or 'viewshed', got {method!r}")
     n_pairs = math.prod(shape)
+    if n_pairs == 0:
+        return np.zeros(shape, dtype=bool)
     n_a, n_b = math.prod(pa.shape[:-1]), math.prod(pb.shape[:-1])
     observers, others = (pb, pa) if n_b <= n_a else (pa, pb)
     n_obs = min(n_a, n_b)

@@ -130,6 +130,11 @@ class AssignmentPolicy(ABC):
     """
 
     name: ClassVar[str] = ""
+    reduction: ClassVar[str | None] = None
+    """How :func:`~frontview.scheduling.assignment.nearby.assign_nearby` may prove an
+    answer found on the robots near the goals: ``"greedy"`` for policies that take
+    pairs in increasing cost, ``"optimal"`` for minimum total cost, None (default)
+    to always solve the full problem."""
 
     def cost(self, problem: AssignmentProblem) -> FloatArray:
         """Cost of giving each goal to each robot, shape (n, G); default: the distance."""

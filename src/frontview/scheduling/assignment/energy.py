@@ -51,6 +51,8 @@ class EnergyPolicy(AssignmentPolicy):
     """
 
     name = "energy"
+    # None: the cheapest robot for a goal need not be a near one (a fresh robot farther
+    # away may win), so the near-robot proof of assign_nearby rarely holds; always full
     weight: float = 1.0
 
     def __post_init__(self) -> None:

@@ -75,6 +75,7 @@ class GreedyPolicy(AssignmentPolicy):
     """
 
     name = "greedy"
+    reduction = "greedy"
 
     def match(self, cost: FloatArray) -> IntArray:
         return greedy_match(cost)

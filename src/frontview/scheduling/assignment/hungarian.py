@@ -38,6 +38,7 @@ class HungarianPolicy(AssignmentPolicy):
     """Minimum total distance travelled by the team."""
 
     name = "hungarian"
+    reduction = "optimal"
 
     def match(self, cost: FloatArray) -> IntArray:
         return optimal_match(cost)

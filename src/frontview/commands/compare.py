@@ -1,0 +1,145 @@
+"""``frontview compare``: policies side by side on one scenario, with confidence intervals.
+
+Runs each policy of ``--policies`` on seeds ``--seed-start .. --seed-start +
+--seeds - 1`` of SCENARIO (a built-in name or a YAML file), prints the table
+(mean evaluation, coverage, cameras used, energy max share, team lifetime,
+first battery depletion; each ``mean [low, high]`` over the seeds) and writes
+into ``--out`` (default ``out/compare-<scenario name>/``): ``compare.csv`` (one
+row per policy),
+``compare.md``, ``runs.csv`` (one row per run; also ``runs.parquet`` when
+pyarrow is importable), ``compare.png`` (bars with intervals) and
+``tradeoff.png`` (evaluation against lifetime). Outputs are staged and moved
+in atomically.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from .._io import write_text
+from ..experiments.compare import TABLE_METRICS, compare_policies, scenario_document
+from ..experiments.stats import CI_METHODS
+from ..experiments.tables import has_parquet, write_table
+from ..metrics import LIFETIME_LEVEL, LIFETIME_WINDOW
+from ..policies.registry import policy_names
+from .sweep import add_executor_options, open_executor, progress_for, staged_outputs
+
+__all__ = ["add_parser", "parse_options", "run"]
+
+
+def parse_options(items: list[str] | None) -> dict[str, dict[str, Any]]:
+    """``["energy.weight=0.2", ...]`` as ``{"energy": {"weight": 0.2}}`` (values read as YAML).
+
+    Examples
+    --------
+    >>> parse_options(["energy.weight=0.2", "static.layout=initial"])
+    {'energy': {'weight': 0.2}, 'static': {'layout': 'initial'}}
+    >>> parse_options(["weight=0.2"])
+    Traceback (most recent call last):
+    ...
+    ValueError: --set expects POLICY.OPTION=VALUE, got 'weight=0.2'
+    """
+    out: dict[str, dict[str, Any]] = {}
+    for item in items or []:
+        key, sep, text = item.partition("=")
+        policy, dot, option = key.partition(".")
+        if not (sep and dot and policy and option):
+            raise ValueError(f"--set expects POLICY.OPTION=VALUE, got {item!r}")
+        try:
+            value = yaml.safe_load(text)
+        except yaml.YAMLError:
+            raise ValueError(f"--set {item!r}: the value is not valid YAML") from None
+        out.setdefault(policy, {})[option] = value
+    return out
+
+
+def add_parser(subparsers: Any) -> None:
+    """Register ``frontview compare``."""
+    parser = subparsers.add_parser(
+        "compare",
+        help="compare policies on a scenario over seeds, with confidence intervals",
+        description=(
+            "Run every policy of --policies on --seeds seeds of a scenario (a built-in name "
+            "or a YAML file), print mean evaluation, coverage, cameras used, energy max share, "
+            "team lifetime and first battery depletion per policy as mean [confidence "
+            "interval] over the seeds, and "
+            "write compare.csv, compare.md, runs.csv (and runs.parquet with pyarrow), "
+            "compare.png and tradeoff.png into --out (default out/compare-<scenario name>/). "
+            f"Policies: {', '.join(policy_names())}."
+        ),
+    )
+    parser.add_argument("scenario", metavar="SCENARIO_OR_NAME",
+                        help="built-in scenario name (see `frontview scenarios`) or YAML path")
+    parser.add_argument("--policies", required=True, metavar="A,B,C",
+                        help=f"comma-separated policy names ({', '.join(policy_names())})")
+    parser.add_argument("--seeds", type=int, default=10, metavar="N",
+                        help="seeds per policy (default 10)")
+    parser.add_argument("--seed-start", type=int, default=0, metavar="S",
+                        help="first seed (default 0)")
+    parser.add_argument("--set", action="append", default=None, metavar="POLICY.OPTION=VALUE",
+                        dest="options", help="a policy option, e.g. energy.weight=0.2 "
+                                             "(repeatable)")
+    parser.add_argument("--out", type=Path, default=None,
+                        help="output folder (default: out/compare-<scenario name>/)")
+    parser.add_argument("--confidence", type=float, default=0.95,
+                        help="confidence level of the intervals (default 0.95)")
+    parser.add_argument("--ci", choices=CI_METHODS, default="t",
+                        help="interval method: t (Student, default) or bootstrap (percentile)")
+    parser.add_argument("--lifetime-level", type=float, default=LIFETIME_LEVEL,
+                        help=f"coverage level of the team lifetime (default {LIFETIME_LEVEL})")
+    parser.add_argument("--lifetime-window", type=float, default=LIFETIME_WINDOW,
+                        help=f"window of the team lifetime, s (default {LIFETIME_WINDOW:g})")
+    add_executor_options(parser)
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Entry point of ``frontview compare``."""
+    from matplotlib.figure import Figure
+
+    from ..experiments.plots import plot_comparison, plot_tradeoff
+
+    policies = [p.strip() for p in args.policies.split(",") if p.strip()]
+    if args.seeds < 1 or args.seed_start < 0:
+        raise ValueError(f"--seeds must be >= 1 and --seed-start >= 0, got {args.seeds} and "
+                         f"{args.seed_start}")
+    if not 0.0 < args.confidence < 1.0:
+        raise ValueError(f"--confidence must be in (0, 1), got {args.confidence}")
+    if args.jobs is not None and args.jobs < 1:
+        raise ValueError(f"--jobs must be >= 1, got {args.jobs}")
+    options = parse_options(args.options)
+    doc, _ = scenario_document(args.scenario)
+    name = str(doc.get("name", args.scenario))
+    out = args.out if args.out is not None else Path("out") / f"compare-{name}"
+    seeds = range(args.seed_start, args.seed_start + args.seeds)
+    with open_executor(args.jobs, args.dask, timeout=args.dask_timeout) as executor:
+        cmp = compare_policies(
+            args.scenario, policies, seeds=seeds, options=options, executor=executor,
+            max_workers=args.jobs, progress=progress_for(args.progress, f"compare {name}"),
+            confidence=args.confidence, method=args.ci, lifetime_level=args.lifetime_level,
+            lifetime_window=args.lifetime_window,
+        )
+    with staged_outputs(out) as staging:
+        cmp.write_csv(staging / "compare.csv")
+        write_text(staging / "compare.md", cmp.to_markdown())
+        result = cmp.result
+        write_table(result.rows, result.columns, staging / "runs.csv")
+        if has_parquet():
+            write_table(result.rows, result.columns, staging / "runs.parquet")
+        fig = Figure(figsize=(19, 4.2))
+        plot_comparison(cmp, axes=list(fig.subplots(1, len(TABLE_METRICS))))
+        fig.savefig(staging / "compare.png", dpi=110, bbox_inches="tight")
+        fig = Figure(figsize=(6.5, 4.5))
+        plot_tradeoff(cmp, ax=fig.add_subplot())
+        fig.savefig(staging / "tradeoff.png", dpi=110, bbox_inches="tight")
+        names = sorted(p.name for p in staging.iterdir())
+    print(cmp.to_text())
+    print()
+    print(cmp.note())
+    for fname in names:
+        print(f"wrote {out / fname}")
+    return 0

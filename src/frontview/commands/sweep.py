@@ -1,0 +1,199 @@
+"""``frontview sweep``: run a parameter grid over seeds and aggregate the results.
+
+Reads a sweep spec (:mod:`frontview.experiments.sweep` describes the format),
+runs every (grid point, seed) on a local process pool (``--jobs``), in this
+process (``--jobs 1``) or on a Dask cluster (``--dask tcp://HOST:PORT``; the
+workers need frontview installed), with a progress bar on stderr. Writes into
+``--out`` (default ``out/sweep-<name>/``): ``runs.csv`` (one row per run),
+``summary.csv`` (per grid point: n and each metric's mean with its confidence
+interval), the same as ``.parquet`` when pyarrow is importable, and
+``summary.md``. Files are staged beside the folder and moved in one by one
+with atomic renames, so a failed sweep leaves earlier results intact.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import sys
+import tempfile
+import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any, TextIO
+
+from .._io import write_text
+from ..experiments.stats import CI_METHODS, mean_ci
+from ..experiments.sweep import SerialExecutor, SweepResult, load_sweep_spec, run_sweep
+from ..experiments.tables import has_parquet, markdown_table
+
+__all__ = ["RunProgress", "add_executor_options", "add_parser", "open_executor", "run",
+           "staged_outputs"]
+
+
+class RunProgress:
+    """``label [#####.....] done/total runs  elapsed`` on a stream, redrawn in place.
+
+    Parameters
+    ----------
+    stream : text stream
+    label : str
+    width : int
+        Characters of the bar.
+    """
+
+    def __init__(self, stream: TextIO, label: str, *, width: int = 30) -> None:
+        self.stream, self.label, self.width = stream, label, width
+        self.start = time.perf_counter()
+
+    def __call__(self, done: int, total: int) -> None:
+        frac = done / total if total else 1.0
+        filled = round(self.width * frac)
+        bar = "#" * filled + "." * (self.width - filled)
+        elapsed = time.perf_counter() - self.start
+        self.stream.write(f"\r{self.label} [{bar}] {done}/{total} runs  {elapsed:6.1f} s")
+        if done >= total:
+            self.stream.write("\n")
+        self.stream.flush()
+
+
+def progress_for(choice: str, label: str) -> Callable[[int, int], None] | None:
+    """The progress callback for ``--progress`` (auto: only on a terminal)."""
+    if choice == "always" or (choice == "auto" and sys.stderr.isatty()):
+        return RunProgress(sys.stderr, label)
+    return None
+
+
+@contextmanager
+def open_executor(jobs: int | None, dask: str | None, *, timeout: float = 20.0) -> Iterator[Any]:
+    """The executor for ``--jobs`` / ``--dask``: a Dask client's, a serial one, or None (pool).
+
+    ``timeout`` bounds the wait for the Dask scheduler, s.
+
+    Raises
+    ------
+    ValueError
+        If ``--dask`` is given without the distributed package, or the
+        scheduler cannot be reached.
+    """
+    if dask is not None:
+        try:
+            from distributed import Client
+        except ImportError:
+            raise ValueError(
+                "--dask needs the distributed package: pip install 'frontview[dask]'"
+            ) from None
+        try:
+            client = Client(dask, timeout=f"{timeout}s")
+        except (OSError, TimeoutError) as exc:
+            raise ValueError(f"could not connect to the Dask scheduler at {dask}: {exc}") from None
+        try:
+            yield client.get_executor(pure=False)
+        finally:
+            client.close()
+    elif jobs == 1:
+        yield SerialExecutor()
+    else:
+        yield None
+
+
+@contextmanager
+def staged_outputs(out: Path) -> Iterator[Path]:
+    """A staging folder beside ``out``; on success its files are moved into ``out``."""
+    out.parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=f".{out.name}.staging.", dir=out.parent))
+    try:
+        yield staging
+        out.mkdir(parents=True, exist_ok=True)
+        for item in sorted(staging.iterdir()):
+            os.replace(item, out / item.name)
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
+
+
+def add_executor_options(parser: argparse.ArgumentParser) -> None:
+    """``--jobs``, ``--dask`` and ``--progress``, shared by sweep and compare."""
+    parser.add_argument("--jobs", type=int, default=None, metavar="N",
+                        help="local worker processes (default: one per CPU; 1 runs in this "
+                             "process)")
+    parser.add_argument("--dask", default=None, metavar="tcp://HOST:PORT",
+                        help="run on the Dask cluster with this scheduler address instead")
+    parser.add_argument("--dask-timeout", type=float, default=20.0, metavar="SECONDS",
+                        help="how long to wait for the Dask scheduler (default 20)")
+    parser.add_argument("--progress", choices=("auto", "always", "never"), default="auto",
+                        help="progress bar on stderr: auto (default) on a terminal only")
+
+
+def _cells(result: SweepResult, summary: list[dict[str, Any]], confidence: float,
+           method: str) -> tuple[list[str], list[list[str]]]:
+    params = list(result.param_columns)
+    header = [*params, "n", *result.spec.metrics]
+    body = []
+    for i, row in enumerate(summary):
+        cells = [str(row.get(p, "")) for p in params] + [str(row["n"])]
+        for m in result.spec.metrics:
+            ci = mean_ci(result.values(m, i), confidence=confidence, method=method)
+            cells.append(ci.format(1 if m in ("lifetime", "first_depletion") else 3))
+        body.append(cells)
+    return header, body
+
+
+def add_parser(subparsers: Any) -> None:
+    """Register ``frontview sweep``."""
+    parser = subparsers.add_parser(
+        "sweep",
+        help="run a parameter grid over seeds; write runs and summary tables",
+        description=(
+            "Run the grid of a sweep spec (YAML: scenario or generator, seeds, grid, metrics) "
+            "over its seeds on a local process pool or a Dask cluster, and write runs.csv, "
+            "summary.csv (mean and confidence interval per grid point), their .parquet "
+            "versions when pyarrow is importable, and summary.md into --out (default "
+            "out/sweep-<name>/). Outputs are staged and moved in atomically."
+        ),
+    )
+    parser.add_argument("spec", metavar="SPEC.yaml", type=Path, help="the sweep spec file")
+    parser.add_argument("--out", type=Path, default=None,
+                        help="output folder (default: out/sweep-<name>/)")
+    parser.add_argument("--format", choices=("auto", "csv", "parquet"), default="auto",
+                        help="table format: csv, parquet (needs pyarrow) or auto (default: csv, "
+                             "and parquet too when pyarrow is importable)")
+    parser.add_argument("--confidence", type=float, default=0.95,
+                        help="confidence level of the intervals (default 0.95)")
+    parser.add_argument("--ci", choices=CI_METHODS, default="t",
+                        help="interval method: t (Student, default) or bootstrap (percentile)")
+    add_executor_options(parser)
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Entry point of ``frontview sweep``."""
+    if not 0.0 < args.confidence < 1.0:
+        raise ValueError(f"--confidence must be in (0, 1), got {args.confidence}")
+    if args.jobs is not None and args.jobs < 1:
+        raise ValueError(f"--jobs must be >= 1, got {args.jobs}")
+    if args.format == "parquet" and not has_parquet():
+        raise ValueError("--format parquet needs pyarrow (pip install pyarrow)")
+    spec = load_sweep_spec(args.spec)
+    out = args.out if args.out is not None else Path("out") / f"sweep-{spec.name}"
+    formats = {"csv": ("csv",), "parquet": ("parquet",)}.get(
+        args.format, ("csv", "parquet") if has_parquet() else ("csv",))
+    with open_executor(args.jobs, args.dask, timeout=args.dask_timeout) as executor:
+        result = run_sweep(spec, executor=executor, max_workers=args.jobs,
+                           progress=progress_for(args.progress, f"sweep {spec.name}"))
+    summary = result.summary(confidence=args.confidence, method=args.ci)
+    header, body = _cells(result, summary, args.confidence, args.ci)
+    table = markdown_table(header, body)
+    with staged_outputs(out) as staging:
+        result.write(staging, formats=formats, confidence=args.confidence, method=args.ci)
+        write_text(staging / "summary.md",
+                   f"# Sweep {spec.name}\n\n{len(result.rows)} runs, seeds "
+                   f"{', '.join(map(str, spec.seeds))}; cells are mean "
+                   f"[{round(100 * args.confidence)}% {args.ci} interval] over seeds.\n\n"
+                   f"{table}\n")
+        names = sorted(p.name for p in staging.iterdir())
+    print(table)
+    for name in names:
+        print(f"wrote {out / name}")
+    return 0

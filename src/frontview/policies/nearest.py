@@ -1,0 +1,125 @@
+"""``"nearest"``: every target gets the nearest free camera, no grouping.
+
+The paper's step 3 without its step 2: each target is its own group, its
+goal the single-target optimum of eq. (4) (``d_opt`` in front of it), and the
+(free robot, target) pairs are taken globally closest first
+(:func:`~frontview.scheduling.assignment.greedy_match`), so one robot never
+watches two targets even where one camera could serve both. With fewer free
+robots than targets the farthest targets go unobserved.
+
+The incumbent of a target keeps it unless a challenger is closer by more than
+the hysteresis margin (the same rule as the planner's:
+``(1 - hysteresis) * distance - hysteresis_distance`` for the incumbent).
+Robots with no target are released (they stop). No options in scenario files;
+the hysteresis is the scenario's ``planner.hysteresis``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..errors import PlanningError
+from ..evaluation import ViewSpec
+from ..scheduling import Plan
+from ..scheduling.assignment import greedy_match
+from .base import NoOptions, TeamPlan, front_positions, plan_from_observer, policy_inputs
+from .context import PolicyContext
+from .registry import register_policy
+
+__all__ = ["NearestPolicy", "build_nearest"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class NearestPolicy:
+    """Nearest free camera per target, one target per camera.
+
+    Parameters
+    ----------
+    spec : ViewSpec
+    hysteresis : float
+        Relative margin in [0, 1) a challenger must beat the incumbent by; default 0.2.
+    hysteresis_distance : float
+        Absolute margin, m (>= 0); default 0.
+
+    Examples
+    --------
+    Two targets 0.3 m apart that one camera could watch together still get a
+    camera each:
+
+    >>> policy = NearestPolicy(spec=ViewSpec(0.6, 0.12))
+    >>> plan = policy.plan([[0.0, 1.0], [0.3, 1.0], [5.0, 5.0]],
+    ...                    [[0.0, 0.0, np.pi / 2], [0.3, 0.0, np.pi / 2]])
+    >>> plan.groups, plan.assignment, plan.released
+    (((0,), (1,)), array([0, 1]), (2,))
+    """
+
+    spec: ViewSpec
+    hysteresis: float = 0.2
+    hysteresis_distance: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.spec, ViewSpec):
+            raise PlanningError(f"NearestPolicy.spec must be a ViewSpec, got {self.spec!r}")
+        for name, value, ok, want in (
+            ("hysteresis", self.hysteresis, lambda v: 0.0 <= v < 1.0, "in [0, 1)"),
+            ("hysteresis_distance", self.hysteresis_distance, lambda v: v >= 0.0, ">= 0"),
+        ):
+            if (not isinstance(value, (int, float)) or isinstance(value, bool)
+                    or not math.isfinite(value) or not ok(value)):
+                raise PlanningError(f"NearestPolicy.{name} must be {want}, got {value!r}")
+
+    def plan(
+        self,
+        robots: Any,
+        targets: Any,
+        *,
+        available: Any = None,
+        energy_used: Any = None,
+        previous: Plan | None = None,
+    ) -> TeamPlan:
+        """One step; see :meth:`frontview.policies.Policy.plan`."""
+        pos, tgt, avail, _, prev = policy_inputs(robots, targets, available, energy_used,
+                                                 previous)
+        m, k = pos.shape[0], tgt.shape[0]
+        goals = front_positions(tgt, self.spec)
+        free = np.flatnonzero(avail)
+        observer = np.full(k, -1, dtype=np.int64)
+        if free.size and k:
+            cost = np.hypot(pos[free, 0, None] - goals[None, :, 0],
+                            pos[free, 1, None] - goals[None, :, 1])
+            if prev is not None:
+                row_of = np.full(m, -1, dtype=np.int64)
+                row_of[free] = np.arange(free.size)
+                held = prev.observer()
+                rows = np.where(held >= 0, row_of[np.maximum(held, 0)], -1)
+                cols = np.flatnonzero(rows >= 0)
+                cost[rows[cols], cols] = ((1.0 - self.hysteresis) * cost[rows[cols], cols]
+                                          - self.hysteresis_distance)
+            if free.size >= k:
+                observer = free[greedy_match(cost)]
+            else:  # more targets than robots: each robot takes its pair, closest first
+                observer[greedy_match(cost.T)] = free
+        robot_goals = np.full((m, 2), np.nan)
+        seen = observer >= 0
+        robot_goals[observer[seen]] = goals[seen]
+        return plan_from_observer(observer, robot_goals, tgt, self.spec, policy="nearest")
+
+
+@register_policy(
+    "nearest", options=NoOptions,
+    summary="nearest free camera per target at its eq. (4) optimum, no grouping",
+)
+def build_nearest(context: PolicyContext, options: NoOptions) -> NearestPolicy:
+    """:class:`NearestPolicy` with the context's hysteresis.
+
+    Examples
+    --------
+    >>> build_nearest(PolicyContext(spec=ViewSpec(0.6, 0.12), hysteresis=0.1),
+    ...               NoOptions()).hysteresis
+    0.1
+    """
+    return NearestPolicy(spec=context.spec, hysteresis=context.hysteresis)

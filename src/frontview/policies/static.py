@@ -1,0 +1,361 @@
+"""``"static"``: cameras placed once, offline, then only panning (Matsuyama et al.'s setting).
+
+The paper contrasts its mobile cameras with Matsuyama, Wada and Tokai
+("Active image capturing and dynamic scene visualization by cooperative
+distributed vision", AMCP 1998), whose cameras keep fixed positions planned
+offline. This baseline plans such a layout and never moves it:
+
+1. **Offline layout** (:func:`static_layout`). Sample where the targets will
+   be over the run (:func:`predict_target_poses`: the scenario's motion models
+   over ``[0, duration]`` every ``dT``, a few independent draws for random
+   models, from a layout seed of their own so the layout never sees the run's
+   actual paths). Choose M camera positions that maximise the expected
+   evaluation of the best camera for a sampled target pose,
+   ``mean_n max_m E(x_m, p_n)`` (eq. 3), over candidate positions (the
+   single-target optimum of every sampled pose, eq. 4): greedily, which is
+   within ``1 - 1/e`` of the best choice because the objective is a monotone
+   submodular facility-location function, then improved by single swaps until
+   no swap helps.
+2. **Deployment.** Robot i is given station i of a minimum-total-distance
+   matching of the team's start positions to the layout; it drives there at
+   the first plan (the trip's energy counts) and then holds it.
+3. **Every dT**: each target is watched by the available camera that
+   evaluates it best from where it stands now (several targets may share a
+   camera: it only pans); no camera moves off its station.
+
+With ``layout: initial`` the stations are the robots' start positions (the
+cameras never move at all: each goal is the robot's current position).
+
+Options
+-------
+layout : {"optimized", "initial"}
+    Default ``"optimized"``.
+draws : int
+    Independent draws of the target motion for the prediction (>= 1, default 4).
+max_points : int
+    Sampled poses kept (a seeded random subset; >= 1, default 1500): the
+    layout costs ``O(max_points^2)`` memory and time.
+layout_seed : int
+    Seed of the prediction draws and the subset (>= 0, default 0).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+from .._validate import FloatArray, as_matrix
+from ..errors import PlanningError
+from ..evaluation import ViewSpec, evaluate
+from ..rng import make_rng
+from ..scheduling import Plan
+from ..targets.base import MotionModel
+from .base import TeamPlan, front_positions, plan_from_observer, policy_inputs
+from .context import PolicyContext
+from .registry import register_policy
+
+__all__ = [
+    "LAYOUTS",
+    "StaticLayout",
+    "StaticOptions",
+    "StaticPolicy",
+    "build_static",
+    "predict_target_poses",
+    "static_layout",
+]
+
+LAYOUTS = ("optimized", "initial")
+"""Where the static cameras stand (see the module docstring)."""
+
+_LAYOUT_STREAM = 0x57A71C  # keeps layout draws apart from any run seed's streams
+
+
+def predict_target_poses(
+    models: Sequence[MotionModel], times: FloatArray, *, draws: int = 4, seed: int = 0
+) -> FloatArray:
+    """Sample the targets' motion models, ``draws`` times: shape (draws, T, K, 3).
+
+    Parameters
+    ----------
+    models : sequence of MotionModel
+        One per target.
+    times : ndarray, shape (T,)
+        Sample times, s.
+    draws : int, optional
+        Independent draws (random models differ between draws); default 4.
+    seed : int, optional
+        Seed of the draws (streams separate from the simulator's); default 0.
+
+    Examples
+    --------
+    >>> from frontview.targets import ConstantVelocity
+    >>> poses = predict_target_poses([ConstantVelocity(start=(0, 0), velocity=(1, 0))],
+    ...                              np.array([0.0, 2.0]), draws=2)
+    >>> poses.shape, poses[1, 1, 0].tolist()
+    ((2, 2, 1, 3), [2.0, 0.0, 0.0])
+    """
+    if not isinstance(draws, int) or isinstance(draws, bool) or draws < 1:
+        raise PlanningError(f"draws must be an int >= 1, got {draws!r}")
+    if not models:
+        raise PlanningError("predict_target_poses needs at least one motion model")
+    root = np.random.default_rng([int(seed), _LAYOUT_STREAM])
+    streams = root.spawn(draws * len(models))
+    # offline, once per run: a loop over draws and targets is not a hot path
+    out = np.stack([
+        np.stack([m.sample(times, streams[d * len(models) + i]) for i, m in enumerate(models)],
+                 axis=1)
+        for d in range(draws)
+    ])
+    return np.asarray(out, dtype=np.float64)
+
+
+@dataclass(frozen=True)
+class StaticLayout:
+    """An offline camera layout (:func:`static_layout`).
+
+    Attributes
+    ----------
+    positions : ndarray, shape (M, 2)
+        Camera stations, in the order they were chosen.
+    expected_evaluation : float
+        ``mean_n max_m E(positions[m], poses[n])`` over the poses used.
+    greedy_evaluation : float
+        The same objective after the greedy pass, before the swaps.
+    n_points : int
+        Number of sampled poses used.
+    swaps : int
+        Improving swaps made after the greedy pass.
+    """
+
+    positions: FloatArray
+    expected_evaluation: float
+    greedy_evaluation: float
+    n_points: int
+    swaps: int
+
+
+def static_layout(
+    poses: Any, n_cameras: int, spec: ViewSpec, *, max_points: int = 1500, seed: int = 0,
+    max_passes: int = 5,
+) -> StaticLayout:
+    """Camera stations maximising the expected best evaluation over sampled target poses.
+
+    Parameters
+    ----------
+    poses : array_like, shape (N, 3)
+        Sampled target poses ``(x, y, phi)``.
+    n_cameras : int
+        M >= 1.
+    spec : ViewSpec
+    max_points : int, optional
+        Keep a seeded random subset of at most this many poses; default 1500.
+    seed : int, optional
+        Seed of that subset; default 0.
+    max_passes : int, optional
+        Rounds of single swaps after the greedy pass; default 5.
+
+    Returns
+    -------
+    StaticLayout
+
+    Examples
+    --------
+    Two clusters of targets facing +y; two cameras stand in front of each:
+
+    >>> poses = [[0, 0, np.pi / 2], [0.1, 0, np.pi / 2], [5, 0, np.pi / 2], [5.1, 0, np.pi / 2]]
+    >>> layout = static_layout(poses, 2, ViewSpec(0.6, 0.12))
+    >>> sorted(np.round(layout.positions[:, 0], 1).tolist()), np.round(layout.positions[:, 1], 2)
+    ([0.0, 5.0], array([0.6, 0.6]))
+    >>> static_layout(poses, 0, ViewSpec(0.6, 0.12))
+    Traceback (most recent call last):
+    ...
+    frontview.errors.PlanningError: static_layout: n_cameras must be an int >= 1, got 0
+    """
+    for name, number in (("n_cameras", n_cameras), ("max_points", max_points),
+                         ("max_passes", max_passes)):
+        low = 0 if name == "max_passes" else 1
+        if not isinstance(number, int) or isinstance(number, bool) or number < low:
+            raise PlanningError(f"static_layout: {name} must be an int >= {low}, got {number!r}")
+    pts = as_matrix(poses, "poses", 3)
+    if pts.shape[0] == 0:
+        raise PlanningError("static_layout needs at least one sampled pose")
+    if pts.shape[0] > max_points:
+        keep = make_rng(seed).choice(pts.shape[0], size=max_points, replace=False)
+        pts = pts[np.sort(keep)]
+    cand = front_positions(pts, spec)
+    # value[c, n]: eq. (3) of sampled pose n from candidate station c
+    value = np.asarray(evaluate(cand[:, None, :], pts[None, :, :], spec), dtype=np.float64)
+    n_cand = cand.shape[0]
+    chosen: list[int] = []
+    best = np.zeros(pts.shape[0])
+    for _ in range(n_cameras):
+        gain = np.maximum(value - best, 0.0).sum(axis=1)
+        if len(chosen) < n_cand:
+            gain[chosen] = -np.inf
+        c = int(np.argmax(gain))
+        chosen.append(c)
+        best = np.maximum(best, value[c])
+    greedy = float(best.mean())
+    picked = np.array(chosen)
+    swaps = 0
+    for _ in range(max_passes):
+        improved = False
+        for j in range(n_cameras):
+            others = np.delete(picked, j)
+            rest = value[others].max(axis=0) if others.size else np.zeros(pts.shape[0])
+            totals = np.maximum(value, rest).sum(axis=1)
+            current = totals[picked[j]]
+            totals[others] = -np.inf  # a station taken twice adds nothing
+            c = int(np.argmax(totals))
+            if totals[c] > current * (1.0 + 1e-12):
+                picked[j] = c
+                swaps += 1
+                improved = True
+        if not improved:
+            break
+    expected = float(value[picked].max(axis=0).mean())
+    return StaticLayout(positions=cand[picked].copy(), expected_evaluation=expected,
+                        greedy_evaluation=greedy, n_points=int(pts.shape[0]), swaps=swaps)
+
+
+def assign_stations(starts: FloatArray, stations: FloatArray) -> FloatArray:
+    """Reorder ``stations`` (M, 2) so robot i's is row i, minimising total distance."""
+    cost = np.hypot(starts[:, None, 0] - stations[None, :, 0],
+                    starts[:, None, 1] - stations[None, :, 1])
+    rows, cols = linear_sum_assignment(cost)
+    out = np.empty_like(stations)
+    out[rows] = stations[cols]
+    return out
+
+
+@dataclass(frozen=True, kw_only=True)
+class StaticPolicy:
+    """Cameras on fixed stations; every dT each target goes to the camera that sees it best.
+
+    Parameters
+    ----------
+    spec : ViewSpec
+    positions : array_like, shape (M, 2), optional
+        Station of each robot. None (default): wherever each robot stands, so
+        no robot ever moves.
+
+    Examples
+    --------
+    Robot 0 stands in front of both targets, robot 1 behind them; robot 0 pans
+    between them and robot 1 holds its station:
+
+    >>> policy = StaticPolicy(spec=ViewSpec(0.6, 0.12))
+    >>> plan = policy.plan([[0.0, 0.6], [0.0, -0.6]],
+    ...                    [[0.0, 0.0, np.pi / 2], [0.1, 0.0, np.pi / 2]])
+    >>> plan.groups, plan.assignment, plan.robot_goals().tolist()
+    (((0, 1),), array([0]), [[0.0, 0.6], [0.0, -0.6]])
+    """
+
+    spec: ViewSpec
+    positions: Any = None
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.spec, ViewSpec):
+            raise PlanningError(f"StaticPolicy.spec must be a ViewSpec, got {self.spec!r}")
+        if self.positions is not None:
+            pos = np.array(as_matrix(self.positions, "StaticPolicy.positions", 2))
+            pos.setflags(write=False)
+            object.__setattr__(self, "positions", pos)
+
+    def plan(
+        self,
+        robots: Any,
+        targets: Any,
+        *,
+        available: Any = None,
+        energy_used: Any = None,
+        previous: Plan | None = None,
+    ) -> TeamPlan:
+        """One step; see :meth:`frontview.policies.Policy.plan`."""
+        pos, tgt, avail, _, _ = policy_inputs(robots, targets, available, energy_used,
+                                              previous)
+        m = pos.shape[0]
+        if self.positions is None:
+            stations = pos
+        elif self.positions.shape[0] != m:
+            raise PlanningError(
+                f"StaticPolicy has {self.positions.shape[0]} stations for {m} robots"
+            )
+        else:
+            stations = np.array(self.positions)
+        value = np.asarray(evaluate(pos[:, None, :], tgt[None, :, :], self.spec),
+                           dtype=np.float64).reshape(m, tgt.shape[0])
+        value[~avail] = -1.0
+        observer = np.argmax(value, axis=0) if m else np.zeros(0, dtype=np.int64)
+        observer = np.where(avail.any(), observer, -1).astype(np.int64)
+        hold = np.where(avail[:, None], stations, np.nan)
+        return plan_from_observer(observer, stations, tgt, self.spec, policy="static",
+                                  hold=hold)
+
+
+@dataclass(frozen=True, kw_only=True)
+class StaticOptions:
+    """Options of ``"static"`` (see the module docstring).
+
+    Examples
+    --------
+    >>> StaticOptions(layout="grid")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    frontview.errors.PlanningError: StaticOptions.layout must be one of (...), got 'grid'
+    """
+
+    layout: str = "optimized"
+    draws: int = 4
+    max_points: int = 1500
+    layout_seed: int = 0
+
+    def __post_init__(self) -> None:
+        if self.layout not in LAYOUTS:
+            raise PlanningError(
+                f"StaticOptions.layout must be one of {LAYOUTS}, got {self.layout!r}"
+            )
+        for name, low in (("draws", 1), ("max_points", 1), ("layout_seed", 0)):
+            value = getattr(self, name)
+            if not isinstance(value, int) or isinstance(value, bool) or value < low:
+                raise PlanningError(f"StaticOptions.{name} must be an int >= {low}, got {value!r}")
+
+
+@register_policy(
+    "static", options=StaticOptions,
+    summary="cameras on stations planned offline from predicted target positions; pan only",
+)
+def build_static(context: PolicyContext, options: StaticOptions) -> StaticPolicy:
+    """:class:`StaticPolicy` with the layout of ``options`` for ``context``.
+
+    Raises
+    ------
+    PlanningError
+        For ``layout: optimized`` without the context's robots, targets and duration.
+
+    Examples
+    --------
+    >>> from frontview.targets import ConstantVelocity
+    >>> ctx = PolicyContext(spec=ViewSpec(0.6, 0.12), robots=[[0, 0, 0], [3, 0, 0]],
+    ...                     targets=[ConstantVelocity(start=(0, 0), velocity=(0.1, 0))],
+    ...                     duration=10.0)
+    >>> build_static(ctx, StaticOptions()).positions.shape
+    (2, 2)
+    """
+    if options.layout == "initial":
+        return StaticPolicy(spec=context.spec)
+    starts = context.start_poses[:, :2]
+    if not context.targets or context.duration is None:
+        raise PlanningError(
+            "the static layout needs PolicyContext.targets and duration (to predict targets)"
+        )
+    times = np.arange(0.0, context.duration + 0.5 * context.plan_dt, context.plan_dt)
+    poses = predict_target_poses(context.targets, times, draws=options.draws,
+                                 seed=options.layout_seed)
+    layout = static_layout(poses.reshape(-1, 3), starts.shape[0], context.spec,
+                           max_points=options.max_points, seed=options.layout_seed)
+    return StaticPolicy(spec=context.spec, positions=assign_stations(starts, layout.positions))

@@ -1,0 +1,167 @@
+"""Glue between the simulator and :mod:`frontview.perception`: who observes, who believes what.
+
+The simulator keeps the true robot states (the commands move them) and, from
+a localizer, what the robots believe about themselves (the planner and the
+controller use that). These small pure helpers build the views each side
+needs, so the simulator's loop stays short:
+
+* :func:`believed_state` is the controller's input: the true body state with
+  the pose replaced by the estimate (speeds come from the wheel encoders, so
+  they are taken as known);
+* :func:`camera_poses` gives the observing cameras' true and believed poses,
+  with the pan as the sensor direction: the pan servo's angle relative to the
+  body is known exactly, so the believed camera direction is the believed
+  heading plus that relative angle;
+* :func:`feed_observers` hands those poses to an estimator that has an
+  ``observe_from`` hook (:class:`frontview.perception.TargetEstimator`); robots
+  with an empty battery see nothing.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Protocol, runtime_checkable
+
+import numpy as np
+
+from .._validate import FloatArray
+
+__all__ = [
+    "Localizer", "WithFixedObservers", "believed_state", "camera_poses", "feed_observers",
+    "reset_state",
+]
+
+
+@runtime_checkable
+class Localizer(Protocol):
+    """What the simulator needs from a robot localizer (:mod:`frontview.perception`)."""
+
+    def update(self, t: float, true_poses: Any, rng: np.random.Generator) -> FloatArray:
+        """Estimated poses ``(M, 3)`` of the robots at time ``t`` (s) from their true poses."""
+        ...
+
+
+def believed_state(state: FloatArray, believed: FloatArray) -> FloatArray:
+    """The body state ``(M, W)`` with its pose columns replaced by ``believed`` ``(M, 3)``.
+
+    Examples
+    --------
+    >>> believed_state(np.array([[0.0, 0.0, 0.0, 0.3, 0.1]]), np.array([[1.0, 2.0, 0.5]]))
+    array([[1. , 2. , 0.5, 0.3, 0.1]])
+    """
+    out = np.array(state, dtype=np.float64, copy=True)
+    out[:, :3] = believed
+    return out
+
+
+def camera_poses(
+    state: FloatArray, pan: FloatArray, believed: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """True and believed ``(x, y, pan)`` of every camera, each ``(M, 3)``.
+
+    The believed pan is the believed heading turned by the servo's angle
+    relative to the body, ``pan - heading``.
+
+    Examples
+    --------
+    A robot believed 0.1 m east and 0.2 rad left of its true pose, pan 0.5 rad
+    off its body:
+
+    >>> true, bel = camera_poses(np.array([[0.0, 0.0, 1.0]]), np.array([1.5]),
+    ...                          np.array([[0.1, 0.0, 1.2]]))
+    >>> true, bel
+    (array([[0. , 0. , 1.5]]), array([[0.1, 0. , 1.7]]))
+    """
+    true = np.column_stack([state[:, :2], pan])
+    bel = np.column_stack([believed[:, :2], believed[:, 2] + (pan - state[:, 2])])
+    return true, bel
+
+
+def feed_observers(
+    estimator: Any, state: FloatArray, pan: FloatArray, believed: FloatArray,
+    alive: np.ndarray, n_targets: int,
+) -> None:
+    """Give ``estimator.observe_from`` the cameras (if it has the hook); dead robots see nothing.
+
+    Examples
+    --------
+    >>> from frontview.perception import TargetEstimator
+    >>> est = TargetEstimator()
+    >>> feed_observers(est, np.zeros((2, 5)), np.zeros(2), np.zeros((2, 3)),
+    ...                np.array([True, False]), 3)
+    >>> est._visible
+    array([[ True,  True,  True],
+           [False, False, False]])
+    """
+    hook = getattr(estimator, "observe_from", None)
+    if hook is None:
+        return
+    true, bel = camera_poses(state, pan, believed)
+    visible = np.repeat(np.asarray(alive, dtype=bool)[:, None], n_targets, axis=1)
+    hook(true, believed=bel, visible=visible)
+
+
+def reset_state(*parts: Any) -> None:
+    """Call ``reset()`` on every part that has one, so each run starts afresh."""
+    for part in parts:
+        reset = getattr(part, "reset", None)
+        if callable(reset):
+            reset()
+
+
+class WithFixedObservers:
+    """A target estimator watched by the team's cameras plus observers that stay put.
+
+    The fixed observers (for example the rest of the team R_T, parked where
+    they see the scene) know their poses exactly; the simulator's cameras come
+    through :meth:`observe_from` as usual and are put first.
+
+    Parameters
+    ----------
+    inner : object
+        An estimator with ``observe_from``, ``estimate`` and ``reset``.
+    fixed : array_like, shape (F, 3)
+        ``(x, y, sensor_direction)`` of the fixed observers.
+
+    Examples
+    --------
+    >>> from frontview.perception import TargetEstimator
+    >>> est = WithFixedObservers(TargetEstimator(), [[0.0, 0.0, 0.0]])
+    >>> est.observe_from(np.array([[1.0, 1.0, 0.5]]), visible=np.array([[False]]))
+    >>> est.inner._robots.tolist(), est.inner._visible.tolist()
+    ([[1.0, 1.0, 0.5], [0.0, 0.0, 0.0]], [[False], [True]])
+    """
+
+    def __init__(self, inner: Any, fixed: Any) -> None:
+        from .._validate import as_matrix
+
+        self.inner = inner
+        self.fixed = as_matrix(fixed, "fixed", 3)
+        self.inner.observe_from(self.fixed)
+
+    def observe_from(
+        self, robots: Any, *, believed: Any = None, visible: Any = None, pose_sigma: Any = None
+    ) -> None:
+        """The team's ``robots`` (see the perception base class), then the fixed observers."""
+        rob = np.asarray(robots, dtype=np.float64)[:, :3]
+        bel = rob if believed is None else np.asarray(believed, dtype=np.float64)[:, :3]
+        n_f = self.fixed.shape[0]
+        vis = None
+        if visible is not None:
+            v = np.asarray(visible, dtype=bool)
+            vis = np.concatenate([v, np.ones((n_f, v.shape[1]), dtype=bool)])
+        sig = None
+        if pose_sigma is not None:
+            s = np.broadcast_to(np.asarray(pose_sigma, dtype=np.float64), (rob.shape[0],))
+            sig = np.concatenate([s, np.zeros(n_f)])
+        self.inner.observe_from(
+            np.concatenate([rob, self.fixed]), believed=np.concatenate([bel, self.fixed]),
+            visible=vis, pose_sigma=sig,
+        )
+
+    def estimate(self, t: float, true_targets: Any, rng: np.random.Generator) -> FloatArray:
+        """The inner estimator's estimate."""
+        return np.asarray(self.inner.estimate(t, true_targets, rng), dtype=np.float64)
+
+    def reset(self) -> None:
+        """Reset the inner estimator (the fixed observers stay)."""
+        self.inner.reset()
