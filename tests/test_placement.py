@@ -181,3 +181,24 @@ def test_fov_limited_placement_falls_back_to_feasible():
 def test_validation(call, exc, match):
     with pytest.raises(exc, match=match):
         call()
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.lists(st.tuples(near, near, angle), min_size=2, max_size=3))
+def test_scalar_and_vectorised_ascents_agree(targets):
+    # one small group climbs on Python scalars; forcing the numpy path must give the same
+    # placement (the two implement one iteration; see frontview._newton_scalar)
+    import frontview.placement as placement
+
+    tg = np.array(targets)
+    scalar = optimal_position(tg, SPEC)
+    saved = placement.SCALAR_MAX_PAIRS
+    placement.SCALAR_MAX_PAIRS = 0
+    try:
+        vector = optimal_position(tg, SPEC)
+    finally:
+        placement.SCALAR_MAX_PAIRS = saved
+    assert scalar.score == pytest.approx(vector.score, rel=1e-9, abs=1e-15)
+    assert scalar.unique == vector.unique
+    if scalar.unique and scalar.score > 1e-6:
+        np.testing.assert_allclose(scalar.position, vector.position, atol=1e-6)

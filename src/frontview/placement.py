@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from ._newton_scalar import climb_all
 from ._validate import FloatArray, as_points
 from .errors import InputShapeError
 from .evaluation import ViewSpec, _evaluate_pairs, evaluate_combined
@@ -320,12 +321,25 @@ def _as_groups(targets: Any, mask: Any) -> tuple[FloatArray, np.ndarray]:
     return tgt, m
 
 
+#: one group with at most this many seed-target pairs climbs on Python scalars (see
+#: :mod:`frontview._newton_scalar`): faster than numpy below this size
+SCALAR_MAX_PAIRS = 40
+
+
 def _solve(
     tgt: FloatArray, mask: np.ndarray, spec: ViewSpec, unique_rtol: float, xtol: float
 ) -> dict[str, Any]:
     tz, f = _complex_targets(tgt, spec)
     seeds, valid = _seeds(tz, f, mask, spec)
-    z, lam_max, done, nit, nfev = _newton_ascent(seeds, tz, f, mask, valid, spec, xtol=xtol)
+    if tgt.shape[0] == 1 and seeds.shape[1] * tgt.shape[1] <= SCALAR_MAX_PAIRS:
+        pts, lam, ok, nit, nfev = climb_all(
+            seeds[0].tolist(), valid[0].tolist(),
+            [(complex(a), complex(b)) for a, b, m in zip(tz[0], f[0], mask[0], strict=True) if m],
+            d_opt=spec.d_opt, sigma=spec.sigma, xtol=xtol, max_iter=_MAX_ITER,
+        )
+        z, lam_max, done = np.array([pts]), np.array([lam]), np.array([ok])
+    else:
+        z, lam_max, done, nit, nfev = _newton_ascent(seeds, tz, f, mask, valid, spec, xtol=xtol)
     b, s = z.shape
     p = np.stack([z.real, z.imag], axis=-1)
     # true scores, with the fov / max_range cut-offs; padding targets count as factor 1
