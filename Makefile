@@ -17,7 +17,7 @@ demo: $(STAMP)
 	$(PY) -m frontview demo --out $(OUT)
 
 lint: $(STAMP)
-	$(PY) -m ruff check src tests benchmarks
+	$(PY) -m ruff check src tests benchmarks examples
 	$(PY) -m mypy
 
 test: lint

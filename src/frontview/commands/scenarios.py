@@ -34,7 +34,11 @@ def run(args: argparse.Namespace) -> int:
         return 0
     for name in builtin_names():
         scenario = load_scenario(name)
-        head = (f"{name:<14} {len(scenario.robots)} robots, {len(scenario.targets)} targets, "
+        targets = f"{len(scenario.targets)} targets"
+        if scenario.traffic is not None:
+            targets = "targets come and go" if not scenario.targets else f"{targets} + traffic"
+        world = ", world" if scenario.world is not None else ""
+        head = (f"{name:<14} {len(scenario.robots)} robots, {targets}{world}, "
                 f"{scenario.sim.duration:g} s")
         print(head)
         for line in textwrap.wrap(scenario.description, 76):
