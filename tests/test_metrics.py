@@ -242,3 +242,20 @@ def test_an_absent_sample_never_changes_the_metrics_of_present_ones(seed):
     assert m.handoffs == sum(a >= 0 and b >= 0 and a != b for a, b in both)
     assert m.losses == sum(a >= 0 > b for a, b in both)
     assert m.acquisitions == sum(b >= 0 > a for a, b in both)
+
+
+def test_metrics_json_reports_estimation_errors():
+    # perfect perception: every error is exactly 0; a believed pose 0.3 m off in x for
+    # every robot-sample gives a robot position RMSE of 0.3 m (hand value)
+    import dataclasses
+
+    from frontview import compute_metrics, load_scenario, simulate
+
+    trace = simulate(load_scenario("paper-fig4"), seed=0)
+    exact = compute_metrics(trace)
+    assert exact.robot_position_rmse == 0.0 and exact.target_position_rmse == 0.0
+    shifted = trace.robots[..., :3].copy()
+    shifted[..., 0] += 0.3
+    off = compute_metrics(dataclasses.replace(trace, robots_estimated=shifted))
+    assert off.robot_position_rmse == pytest.approx(0.3)
+    assert off.to_dict()["robot_position_rmse"] == pytest.approx(0.3)

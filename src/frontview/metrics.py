@@ -29,6 +29,9 @@ is present at every sample and nothing changes.
     that did.
 ``targets_present_mean``
     Mean over samples of the number of targets present.
+``robot_position_rmse``, ``robot_heading_rmse``, ``target_position_rmse``, ``target_facing_rmse``
+    Estimation errors of the perception in the loop (0 with perfect perception;
+    see the functions of the same names); None where nothing was estimated.
 ``cameras_used_mean``
     Mean over samples of the number of robots observing at least one target.
 ``handoffs``
@@ -142,6 +145,10 @@ class Metrics:
     first_good_view_mean: float | None = None
     first_good_view_share: float = 0.0
     targets_present_mean: float = 0.0
+    robot_position_rmse: float | None = None
+    robot_heading_rmse: float | None = None
+    target_position_rmse: float | None = None
+    target_facing_rmse: float | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """A JSON-ready dict (tuples become lists)."""
@@ -390,7 +397,12 @@ def compute_metrics(
         first_good_view_mean=float(fgv[got].mean()) if got.any() else None,
         first_good_view_share=float(got.mean()) if got.size else 0.0,
         targets_present_mean=float(present.sum(axis=1).mean()) if len(trace) else 0.0,
+        **{name: _finite_or_none(fn(trace)) for name, fn in _ESTIMATION_ERRORS.items()},
     )
+
+
+def _finite_or_none(value: float) -> float | None:
+    return float(value) if np.isfinite(value) else None
 
 
 def _wrap(angle: FloatArray) -> FloatArray:
@@ -475,3 +487,11 @@ def target_facing_rmse(trace: Trace) -> float:
     0.0
     """
     return _rms(_target_errors(trace)[1])
+
+
+_ESTIMATION_ERRORS = {
+    "robot_position_rmse": robot_position_rmse,
+    "robot_heading_rmse": robot_heading_rmse,
+    "target_position_rmse": target_position_rmse,
+    "target_facing_rmse": target_facing_rmse,
+}

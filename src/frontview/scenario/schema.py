@@ -393,12 +393,14 @@ def _observer_pose(item: Any, ctx: r.Context) -> tuple[float, float, float]:
     return (x, y, heading)
 
 
-def _perception(data: Any, ctx: r.Context) -> PerceptionSpec | None:
+def _perception(data: Any, ctx: r.Context, *, traffic: bool) -> PerceptionSpec | None:
     if data is None:
         return None
     data = r.mapping(data, ctx)
     r.reject_unknown(data, PERCEPTION_KEYS, ctx)
     targets = r.choice(data.get("targets", "perfect"), ("perfect", "kalman"), ctx.key("targets"))
+    if targets == "kalman" and traffic:  # its tracks are born once, for a fixed set
+        raise ctx.key("targets").fail("kalman tracks a fixed set of targets: not with traffic")
     localization = r.choice(data.get("localization", "perfect"), ("perfect", "beacon"),
                             ctx.key("localization"))
     for keys, owner, need, have in ((_TARGET_ONLY, "targets", "kalman", targets),
@@ -509,5 +511,6 @@ def parse_scenario(data: Any, *, file: str, source: str | None = None,
         name=name, description=description.strip(), source=source or file, seed=seed,
         sim=sim, view=view, planner=planner, controller=controller, robots=robots,
         targets=targets, policy=_policy(data.get("policy"), ctx.key("policy")), **world,
-        perception=_perception(data.get("perception"), ctx.key("perception")),
+        perception=_perception(data.get("perception"), ctx.key("perception"),
+                               traffic=world["traffic"] is not None),
     )

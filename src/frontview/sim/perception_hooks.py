@@ -78,16 +78,20 @@ def camera_poses(
 
 def feed_observers(
     estimator: Any, state: FloatArray, pan: FloatArray, believed: FloatArray,
-    alive: np.ndarray, n_targets: int,
+    alive: np.ndarray, targets: FloatArray, world: Any = None,
 ) -> None:
-    """Give ``estimator.observe_from`` the cameras (if it has the hook); dead robots see nothing.
+    """Give ``estimator.observe_from`` the cameras (if it has the hook).
+
+    Robots with an empty battery see nothing, and in a ``world``
+    (:class:`frontview.world.Region`) a camera sees only the targets ``(K, 3)``
+    in its line of sight.
 
     Examples
     --------
     >>> from frontview.perception import TargetEstimator
     >>> est = TargetEstimator()
     >>> feed_observers(est, np.zeros((2, 5)), np.zeros(2), np.zeros((2, 3)),
-    ...                np.array([True, False]), 3)
+    ...                np.array([True, False]), np.ones((3, 3)))
     >>> est._visible
     array([[ True,  True,  True],
            [False, False, False]])
@@ -96,7 +100,12 @@ def feed_observers(
     if hook is None:
         return
     true, bel = camera_poses(state, pan, believed)
-    visible = np.repeat(np.asarray(alive, dtype=bool)[:, None], n_targets, axis=1)
+    visible = np.repeat(np.asarray(alive, dtype=bool)[:, None], targets.shape[0], axis=1)
+    if world is not None and targets.shape[0]:
+        from ..world.visibility import line_of_sight
+
+        visible &= np.asarray(line_of_sight(state[:, None, :2], targets[None, :, :2], world),
+                              dtype=bool)
     hook(true, believed=bel, visible=visible)
 
 

@@ -375,7 +375,8 @@ class Simulator:
         Parameters
         ----------
         seed : int, Generator or None
-            Randomness of target motion and estimation (separate streams).
+            Randomness of target motion, target estimation and localization
+            (separate streams).
         progress : callable, optional
             Called with the completed fraction (0..1) about a hundred times.
         """
@@ -385,6 +386,7 @@ class Simulator:
         # a third child: the first two (and so every existing seed's run) stay as they were
         (localize_rng,) = rng.spawn(1)
         reset_state(self.estimator, self.localizer)
+        perfect_poses = type(self.localizer) is PerfectLocalizer
         n_steps, per_plan, dt = cfg.n_steps, cfg.steps_per_plan, cfg.dt
         m, k = self.n_robots, len(self.targets)
         times = np.arange(n_steps + 1, dtype=np.float64) * dt
@@ -441,13 +443,15 @@ class Simulator:
         for i in range(n_steps + 1):
             tgt = paths[i]
             present = present_at[i]
-            believed = np.asarray(
+            # perfect localization is the truth: skip the call and the copies (the hot loop)
+            believed = state[:, :3] if perfect_poses else np.asarray(
                 self.localizer.update(float(times[i]), state[:, :3], localize_rng),
                 dtype=np.float64,
             )
             if i % per_plan == 0:
                 tic = time.perf_counter()
-                feed_observers(self.estimator, state, pan, believed, alive, int(present.sum()))
+                feed_observers(self.estimator, state, pan, believed, alive, tgt[present],
+                               self.world)
                 # the estimator and the planner see only the targets present in S
                 seen_now = np.asarray(
                     self.estimator.estimate(float(times[i]), tgt[present], estimate_rng)
@@ -485,7 +489,8 @@ class Simulator:
             if i < n_steps:
                 if driver is None:
                     command = self.controller.command(
-                        believed_state(state, believed), goals, goal_vel, lim)
+                        state if perfect_poses else believed_state(state, believed),
+                        goals, goal_vel, lim)
                     step = unicycle_step(state, command, lim, dt, halt=~alive)
                     state, moved, turned = step.state, step.distance, step.turned
                 else:  # the navigator's velocity replaces the controller (world_mode)
