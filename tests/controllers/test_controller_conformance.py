@@ -76,7 +76,7 @@ def test_registry_errors():
         make_controller("go_to_pont")
 
     class Nameless(Controller):
-        def command(self, state, goals, goal_velocities, limits):  # pragma: no cover
+        def _law(self, state, goals, goal_velocities, limits):  # pragma: no cover
             return np.zeros((len(state), 2))
 
     with pytest.raises(ValueError, match="needs a non-empty class attribute 'name'"):

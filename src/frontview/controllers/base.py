@@ -31,7 +31,6 @@ class Controller(ABC):
     #: fields given in degrees (``<field>_deg``) in scenario files
     ANGLES: ClassVar[tuple[str, ...]] = ()
 
-    @abstractmethod
     def command(
         self,
         state: FloatArray,
@@ -41,12 +40,15 @@ class Controller(ABC):
     ) -> FloatArray:
         """Desired ``(v, omega)`` for every robot.
 
+        Robots without a goal get ``(0, 0)``; the others get :meth:`_law`
+        (through :func:`only_with_goals`, which skips idle robots in large teams).
+
         Parameters
         ----------
         state : ndarray, shape (M, 5)
             Body states ``x, y, heading, v, omega`` (:mod:`frontview.dynamics`).
         goals : ndarray, shape (M, 2)
-            Goal positions; a NaN row means "no goal" and must give ``(0, 0)``.
+            Goal positions; a NaN row means "no goal" and gives ``(0, 0)``.
         goal_velocities : ndarray, shape (M, 2)
             The goals' velocities, m/s (zeros for still goals).
         limits : UnicycleLimits
@@ -56,6 +58,17 @@ class Controller(ABC):
         -------
         ndarray, shape (M, 2)
             Finite commands; :func:`frontview.dynamics.unicycle_step` clips them.
+        """
+        return only_with_goals(self._law, state, goals, goal_velocities, limits)
+
+    @abstractmethod
+    def _law(
+        self, state: FloatArray, goals: FloatArray, goal_velocities: FloatArray,
+        limits: UnicycleLimits,
+    ) -> FloatArray:
+        """The command of robots that all have a goal (arguments as for :meth:`command`).
+
+        A robot whose goal is its own position and still must get exactly ``(0, 0)``.
         """
 
 

@@ -32,7 +32,7 @@ import numpy as np
 
 from .._validate import FloatArray, positive
 from ..dynamics.unicycle import HEADING, UnicycleLimits, modulo
-from .base import Controller, only_with_goals
+from .base import Controller
 from .registry import register_controller
 
 __all__ = ["PointController", "regulate"]
@@ -120,16 +120,6 @@ class PointController(Controller):
         positive("PointController", "arrive_radius", self.arrive_radius)
         if not isinstance(self.reverse, bool):
             raise TypeError(f"PointController.reverse must be a bool, got {self.reverse!r}")
-
-    def command(
-        self,
-        state: FloatArray,
-        goals: FloatArray,
-        goal_velocities: FloatArray,
-        limits: UnicycleLimits,
-    ) -> FloatArray:
-        """Desired ``(v, omega)``; see :meth:`Controller.command`."""
-        return only_with_goals(self._law, state, goals, goal_velocities, limits)
 
     def _law(
         self, state: FloatArray, goals: FloatArray, goal_velocities: FloatArray,

@@ -48,7 +48,7 @@ import numpy as np
 
 from .._validate import FloatArray, non_negative, positive
 from ..dynamics.unicycle import HEADING, UnicycleLimits
-from .base import Controller, only_with_goals
+from .base import Controller
 from .point import regulate
 from .registry import register_controller
 
@@ -123,16 +123,6 @@ class TrackingController(Controller):
             )
         if not isinstance(self.reverse, bool):
             raise TypeError(f"TrackingController.reverse must be a bool, got {self.reverse!r}")
-
-    def command(
-        self,
-        state: FloatArray,
-        goals: FloatArray,
-        goal_velocities: FloatArray,
-        limits: UnicycleLimits,
-    ) -> FloatArray:
-        """Desired ``(v, omega)``; see :meth:`Controller.command`."""
-        return only_with_goals(self._law, state, goals, goal_velocities, limits)
 
     def _law(
         self, state: FloatArray, goals: FloatArray, goal_velocities: FloatArray,
