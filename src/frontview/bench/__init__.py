@@ -9,7 +9,10 @@ Speed targets live here, never in timed unit tests.
 * ``evaluation``: camera-target pairs per second of eq. (3);
 * ``placement``: ``optimal_position`` against the dense grid, batched placement;
 * ``planning``: one planning step for (K, M) up to (500, 1000), growth in K and M;
-* ``sim``: simulator robot-steps per second for M = 10, 100, 1000, memory per step.
+* ``sim``: simulator robot-steps per second for M = 10, 100, 1000, memory per step;
+* ``visibility``: occlusion-aware scoring of 10^5 points against 20 obstacles;
+* ``navigation``: roadmap paths, reciprocal avoidance, crowded swaps (collisions counted);
+* ``localization``: the eq. (6) fix and the fault-tolerant fix for many robots.
 """
 
 from __future__ import annotations
@@ -25,6 +28,9 @@ SUITES: dict[str, str] = {
     "placement": "placement",
     "planning": "planning",
     "sim": "sim",
+    "visibility": "visibility",
+    "navigation": "navigation",
+    "localization": "localization",
 }
 
 
