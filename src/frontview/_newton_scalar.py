@@ -16,7 +16,7 @@ from collections.abc import Sequence
 
 __all__ = ["climb_all"]
 
-_LOG_FLOOR = 1e-150
+_LOG_FLOOR = 1e-150  # keeps log(E_facing) and 1/oc^2 finite directly behind a target (both paths)
 
 
 def _objective(

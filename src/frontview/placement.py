@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from ._newton_scalar import climb_all
+from ._newton_scalar import _LOG_FLOOR, climb_all
 from ._validate import FloatArray, as_points
 from .errors import InputShapeError
 from .evaluation import ViewSpec, _evaluate_pairs, evaluate_combined
@@ -40,7 +40,6 @@ UNIQUE_RTOL = 0.05
 """Default ``unique_rtol``: a second local maximum scoring at least
 ``(1 - 0.05) * best`` makes a placement ambiguous (paper, Section IV.B step 2)."""
 
-_LOG_FLOOR = 1e-150  # keeps log(E_facing) and 1/oc^2 finite directly behind a target
 _MAX_ITER = 60
 
 

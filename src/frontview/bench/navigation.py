@@ -23,19 +23,7 @@ from frontview.world.navigation import NavigationParams, Navigator
 from frontview.world.region import Region
 from frontview.world.roadmap import Roadmap
 
-
-def hall(n_obstacles: int = 20, seed: int = 0) -> Region:
-    """40 m x 30 m with ``n_obstacles`` non-overlapping boxes (as in bench_visibility)."""
-    rng = np.random.default_rng(seed)
-    boxes: list[shapely.Polygon] = []
-    while len(boxes) < n_obstacles:
-        x, y = rng.uniform([2, 2], [36, 26])
-        w, h = rng.uniform(0.5, 3.0, 2)
-        b = shapely.box(x, y, x + w, y + h)
-        if all(not b.buffer(0.5).intersects(o) for o in boxes):
-            boxes.append(b)
-    return Region(boundary=[[0, 0], [40, 0], [40, 30], [0, 30]],
-                  obstacles=[np.asarray(b.exterior.coords) for b in boxes])
+from .visibility import hall  # the same 40 m x 30 m hall with 20 boxes
 
 
 def swap_room() -> Region:
