@@ -10,6 +10,7 @@ import yaml
 from frontview.cli import main
 from frontview.commands.compare import parse_options
 from frontview.experiments import SerialExecutor, compare_policies
+from frontview.scenario.io import builtin_text
 
 SMALL = {
     "name": "small",
@@ -78,8 +79,6 @@ def test_batteries_run_out_and_show_in_the_table(small, tmp_path, capsys):
     (["--policies", "paper", "--set", "weight=1"], "--set expects POLICY.OPTION=VALUE"),
     (["--policies", "paper", "--set", "nearest.x=1"], "options given for 'nearest'"),
     (["--policies", "paper,paper"], "policies must be distinct"),
-    (["--policies", "paper", "--seeds", "0"], "--seeds must be >= 1"),
-    (["--policies", "paper", "--confidence", "1.2"], r"--confidence must be in \(0, 1\)"),
 ])
 def test_compare_errors_leave_earlier_results(small, tmp_path, capsys, args, message):
     out = tmp_path / "cmp"
@@ -109,3 +108,49 @@ def test_parse_options_reads_yaml_values():
         "energy": {"weight": 0.5}, "acmommt": {"step": None}}
     with pytest.raises(ValueError, match="not valid YAML"):
         parse_options(["energy.weight=[1"])
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (["--seeds", "0"], "argument --seeds: expected an integer >= 1, got '0'"),
+    (["--seed-start", "-1"], "argument --seed-start: expected an integer >= 0, got '-1'"),
+    (["--confidence", "1.2"], r"argument --confidence: expected a number in \(0, 1\), got '1.2'"),
+    (["--jobs", "zero"], "argument --jobs: expected an integer >= 1, got 'zero'"),
+    (["--lifetime-level", "2"], r"argument --lifetime-level: expected a number in \(0, 1\]"),
+])
+def test_option_errors_name_the_option_and_echo_the_value(small, capsys, args, message):
+    import re
+
+    with pytest.raises(SystemExit) as info:
+        main(["compare", str(small), "--policies", "paper", *args])
+    assert info.value.code == 2
+    assert re.search(message, capsys.readouterr().err)
+
+
+def test_out_with_a_missing_parent_is_refused_and_creates_nothing(small, tmp_path, capsys):
+    out = tmp_path / "typo" / "cmp"
+    assert main(["compare", str(small), "--policies", "paper", "--seeds", "1", "--jobs", "1",
+                 "--out", str(out)]) == 2
+    assert f"--out {out}: the folder {out.parent} does not exist" in capsys.readouterr().err
+    assert not (tmp_path / "typo").exists()
+
+
+def test_identical_seeds_warn_live_progress_svg_and_no_empty_panel(tmp_path, capsys):
+    # paper-fig4 has no randomness: the README's own compare example gave zero-width intervals
+    scenario = yaml.safe_load(builtin_text("paper-fig4"))
+    scenario["sim"] = {**scenario["sim"], "duration": 1.0}
+    path = tmp_path / "fig4.yaml"
+    path.write_text(yaml.safe_dump(scenario))
+    out = tmp_path / "cmp"
+    assert main(["compare", str(path), "--policies", "paper,nearest", "--seeds", "2",
+                 "--jobs", "1", "--out", str(out), "--progress", "always",
+                 "--figure-format", "svg"]) == 0
+    err = capsys.readouterr().err
+    assert "warning: all 2 seeds gave identical runs for" in err
+    assert "zero width" in (out / "compare.md").read_text()
+    # a live bar with an ETA: one update per finished run, with --jobs 1 too
+    assert "1/4 runs" in err and "2/4 runs" in err and "ETA" in err
+    svg = (out / "compare.svg").read_text()
+    assert svg.startswith("<?xml") and (out / "tradeoff.svg").exists()
+    # no battery runs out in 1 s: no "first depletion" panel
+    assert "first depletion (s)</" not in svg.replace("\n", "")
+    assert "not drawn (no value in any run): first depletion" in svg

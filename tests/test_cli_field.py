@@ -31,8 +31,10 @@ def test_field_negative_coordinates_and_text_output(capsys):
 
 
 def test_field_bad_input_exits_2(capsys):
-    assert main(["field", "--d-opt", "-2", "--sigma", "0.4", "--target", "0,0,0"]) == 2
-    assert "ViewSpec.d_opt must be > 0, got -2.0" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as info:
+        main(["field", "--d-opt", "-2", "--sigma", "0.4", "--target", "0,0,0"])
+    assert info.value.code == 2
+    assert "argument --d-opt: expected a number > 0, got '-2'" in capsys.readouterr().err
     with pytest.raises(SystemExit) as info:
         main(["field", "--d-opt", "2", "--sigma", "0.4", "--target", "0,0"])
     assert info.value.code == 2
@@ -69,3 +71,46 @@ def test_python_dash_m_entry_point():
     proc = subprocess.run([sys.executable, "-m", "frontview", "--version"],
                           capture_output=True, text=True, check=True)
     assert proc.stdout.startswith("frontview ")
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    # degrees on the command line: echoed in degrees, as typed
+    (["--fov", "400"], "argument --fov: expected degrees in (0, 360], got '400'"),
+    (["--facing-offset", "200"], "argument --facing-offset: expected degrees in [-180, 180]"),
+    (["--sigma", "abc"], "argument --sigma: expected a number > 0, got 'abc'"),
+    (["--resolution", "1"], "argument --resolution: expected an integer >= 2, got '1'"),
+])
+def test_field_option_errors_name_the_option(capsys, args, message):
+    argv = ["field", "--d-opt", "2", "--sigma", "0.4", "--target", "0,0,90", *args]
+    with pytest.raises(SystemExit) as info:
+        main(argv)
+    assert info.value.code == 2
+    assert message in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(("name", "magic"), [("f.pdf", b"%PDF"), ("f.svg", b"<?xm"),
+                                             ("f.png", b"\x89PNG")])
+def test_field_writes_pdf_svg_png(tmp_path, name, magic):
+    out = tmp_path / name
+    assert main(["field", "--d-opt", "2", "--sigma", "0.4", "--target", "0,0,90",
+                 "--out", str(out), "--resolution", "21"]) == 0
+    assert out.read_bytes()[:4] == magic
+
+
+def test_field_out_needs_an_existing_folder_and_a_known_suffix(tmp_path, capsys):
+    base = ["field", "--d-opt", "2", "--sigma", "0.4", "--target", "0,0,90"]
+    assert main([*base, "--out", str(tmp_path / "typo" / "f.png")]) == 2
+    assert "does not exist" in capsys.readouterr().err and not (tmp_path / "typo").exists()
+    assert main([*base, "--out", str(tmp_path / "f.jpg")]) == 2
+    assert "figure format must be one of png, pdf, svg" in capsys.readouterr().err
+
+
+def test_demo_seed_and_out_errors(tmp_path, capsys):
+    with pytest.raises(SystemExit):
+        main(["demo", "--seed", "-1", "--figures-only"])
+    assert "argument --seed: expected an integer >= 0, got '-1'" in capsys.readouterr().err
+    assert main(["demo", "--figures-only", "--out", str(tmp_path / "a" / "b")]) == 2
+    assert not (tmp_path / "a").exists()
+    assert main(["demo", "--figures-only", "--out", str(tmp_path / "figs"),
+                 "--figure-format", "pdf"]) == 0
+    assert sorted(p.name for p in (tmp_path / "figs").iterdir()) == ["fig2.pdf", "fig3.pdf"]

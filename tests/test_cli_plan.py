@@ -145,7 +145,8 @@ def test_nan_in_json_is_rejected(tmp_path, capsys):
     raw = json.dumps(request()).replace("[1.0, 0.0, 90.0]", "[1.0, NaN, 90.0]")
     code, _, err, path = run(tmp_path, capsys, None, raw=raw)
     assert code == 2
-    assert f"{path}: targets[1][1] must be a finite number, got nan" in err
+    want = "targets[1][1] must be a finite number (JSON has no NaN or Infinity), got NaN"
+    assert f"{path}: {want}" in err
 
 
 def test_invalid_json_and_missing_file(tmp_path, capsys):

@@ -95,3 +95,31 @@ def test_missing_spec_and_parquet_without_pyarrow(tmp_path, capsys):
         path.write_text(yaml.safe_dump(SPEC))
         assert main(["sweep", str(path), "--format", "parquet"]) == 2
         assert "needs pyarrow" in capsys.readouterr().err
+
+
+FIG4_ONLY = {"name": "still", "scenario": "paper-fig4", "seeds": 2,
+             "grid": {"sim.duration": [1.0], "policy": ["nearest"]},
+             "metrics": ["coverage"]}
+
+
+def test_identical_seeds_warn_on_stderr_and_in_the_summary(tmp_path, capsys):
+    path = tmp_path / "still.yaml"
+    path.write_text(yaml.safe_dump(FIG4_ONLY))
+    out = tmp_path / "res"
+    assert main(["sweep", str(path), "--out", str(out), "--jobs", "1", "--format", "csv",
+                 "--progress", "always"]) == 0
+    err = capsys.readouterr().err
+    assert "frontview sweep: warning: all 2 seeds gave identical runs" in err
+    assert "1/2 runs" in err and "ETA" in err  # live, with --jobs 1
+    assert "**Warning**: all 2 seeds gave identical runs" in (out / "summary.md").read_text()
+
+
+def test_sweep_option_errors_and_out_parents(tmp_path, capsys):
+    path = tmp_path / "still.yaml"
+    path.write_text(yaml.safe_dump(FIG4_ONLY))
+    with pytest.raises(SystemExit):
+        main(["sweep", str(path), "--jobs", "0"])
+    assert "argument --jobs: expected an integer >= 1, got '0'" in capsys.readouterr().err
+    out = tmp_path / "no" / "such" / "res"
+    assert main(["sweep", str(path), "--out", str(out), "--jobs", "1"]) == 2
+    assert "the folder" in capsys.readouterr().err and not (tmp_path / "no").exists()

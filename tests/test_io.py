@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import os
+import stat
 
 import pytest
 
@@ -24,3 +26,19 @@ def test_failure_leaves_previous_file_and_no_temporary(tmp_path):
         raise RuntimeError("boom")
     assert path.read_text() == "old"
     assert [p.name for p in tmp_path.iterdir()] == ["a.txt"]
+
+
+@pytest.mark.parametrize("umask, want", [(0o022, 0o644), (0o027, 0o640), (0o077, 0o600)])
+def test_written_files_follow_the_umask(tmp_path, umask, want):
+    # mkstemp creates 0600; an ordinary open() would give 0666 & ~umask (issue 17)
+    old = os.umask(umask)
+    try:
+        write_json(tmp_path / "metrics.json", {"x": 1})
+        with atomic_path(tmp_path / "trace.npz") as tmp, open(tmp, "wb") as fh:
+            fh.write(b"data")
+        plain = tmp_path / "plain.txt"
+        plain.write_text("reference")
+    finally:
+        os.umask(old)
+    for name in ("metrics.json", "trace.npz", "plain.txt"):
+        assert stat.S_IMODE((tmp_path / name).stat().st_mode) == want, name

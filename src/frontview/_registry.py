@@ -1,9 +1,11 @@
 """A small name -> class registry shared by every family of strategies.
 
-Controllers, target-motion models, assignment policies and planning policies
-are each looked up by the name that scenario files and the CLI use; this class
-gives them one behaviour: a class decorator to register, and a lookup whose
-error names the family, suggests the closest name and lists the valid ones.
+Controllers, target-motion models, robot bodies, team policies, assignment
+rules, target estimators and robot localizers are each looked up by the name
+that scenario files and the CLI use; this one class gives them one behaviour:
+a class decorator to register, and a lookup whose error
+(:class:`~frontview.errors.UnknownNameError`) names the family, suggests the
+closest name and lists the valid ones.
 """
 
 from __future__ import annotations
@@ -11,6 +13,8 @@ from __future__ import annotations
 import difflib
 from collections.abc import Iterator, Mapping
 from typing import Any, TypeVar
+
+from .errors import ParameterError, UnknownNameError
 
 __all__ = ["Registry"]
 
@@ -29,7 +33,8 @@ class Registry(Mapping[str, type[T]]):
     family : str
         What the entries are, for messages ("controller", "target motion").
     error : type of Exception, optional
-        Raised for an unknown name (default ``ValueError``).
+        Raised for an unknown name (default
+        :class:`~frontview.errors.UnknownNameError`, a ``ValueError``).
 
     Examples
     --------
@@ -42,10 +47,10 @@ class Registry(Mapping[str, type[T]]):
     >>> shapes.lookup("circel")
     Traceback (most recent call last):
     ...
-    ValueError: unknown shape 'circel'; did you mean 'circle'? (choose from circle)
+    frontview.errors.UnknownNameError: unknown shape 'circel'; did you mean 'circle'? (choose ...
     """
 
-    def __init__(self, family: str, *, error: type[Exception] = ValueError) -> None:
+    def __init__(self, family: str, *, error: type[Exception] = UnknownNameError) -> None:
         self.family = family
         self.error = error
         self._classes: dict[str, type[T]] = {}
@@ -54,10 +59,10 @@ class Registry(Mapping[str, type[T]]):
         """Class decorator: add ``cls`` under ``cls.name``."""
         name = getattr(cls, "name", "")
         if not name:
-            raise ValueError(f"{cls.__name__} needs a non-empty class attribute 'name'")
+            raise ParameterError(f"{cls.__name__} needs a non-empty class attribute 'name'")
         existing = self._classes.get(name)
         if existing is not None and existing is not cls:
-            raise ValueError(f"a {self.family} named {name!r} is already registered")
+            raise ParameterError(f"a {self.family} named {name!r} is already registered")
         self._classes[name] = cls
         return cls
 

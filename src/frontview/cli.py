@@ -17,7 +17,8 @@ from .errors import FrontviewError
 
 __all__ = ["main"]
 
-COMMANDS = ("field", "plan", "run", "scenarios", "demo", "bench", "compare", "sweep")
+COMMANDS = ("field", "plan", "run", "scenarios", "demo", "bench", "compare", "sweep",
+            "view", "export")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -27,6 +28,8 @@ def build_parser() -> argparse.ArgumentParser:
         description="Plan, simulate and compare teams of mobile cameras that keep frontal views.",
     )
     parser.add_argument("--version", action="version", version=f"frontview {__version__}")
+    parser.add_argument("--debug", action="store_true",
+                        help="show the traceback of an internal error")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in COMMANDS:
         try:
@@ -60,7 +63,12 @@ def _glue_negative_values(argv: Sequence[str]) -> list[str]:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the CLI; returns the process exit code (0 ok, 2 bad input)."""
+    """Run the CLI; returns the process exit code.
+
+    0: done; 2: bad input (a :class:`~frontview.errors.FrontviewError`, or a
+    file that cannot be read), reported in one line; 1: an internal error, a
+    bug of ours, reported as such (its traceback with ``--debug``).
+    """
     parser = build_parser()
     args = parser.parse_args(_glue_negative_values(sys.argv[1:] if argv is None else argv))
     if args.command is None:
@@ -68,9 +76,24 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     try:
         return int(args.func(args))
-    except (FrontviewError, ValueError, FileNotFoundError) as exc:
-        print(f"frontview {args.command}: error: {exc}", file=sys.stderr)
+    except (FrontviewError, FileNotFoundError, IsADirectoryError, NotADirectoryError,
+            PermissionError, UnicodeDecodeError) as exc:
+        print(f"frontview {args.command}: error: {_one_line(exc)}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print(f"frontview {args.command}: interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:
+        if args.debug:
+            raise
+        print(f"frontview {args.command}: internal error (a bug in frontview, not in your "
+              f"input): {type(exc).__name__}: {_one_line(exc)}; run again with --debug for "
+              "the traceback", file=sys.stderr)
+        return 1
+
+
+def _one_line(exc: BaseException) -> str:
+    return " ".join(str(exc).split())
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -11,13 +11,37 @@ __all__ = [
     "FrontviewError",
     "InputShapeError",
     "NonFiniteError",
+    "ParameterError",
+    "ParameterTypeError",
     "PlanningError",
     "ScenarioError",
+    "SimulationError",
+    "UnknownNameError",
 ]
 
 
 class FrontviewError(Exception):
-    """Base class of every error frontview raises on purpose."""
+    """Base class of every error frontview raises on purpose.
+
+    The command line reports these as bad input (exit status 2); anything else
+    that escapes is an internal error.
+    """
+
+
+class ParameterError(FrontviewError, ValueError):
+    """A parameter object's field is out of its domain (``ViewSpec.sigma must be > 0, got -1``)."""
+
+
+class ParameterTypeError(FrontviewError, TypeError):
+    """A parameter has the wrong type (a string where a number belongs)."""
+
+
+class UnknownNameError(FrontviewError, ValueError):
+    """A name is not registered (a controller, policy, body, ...); the message suggests one."""
+
+
+class SimulationError(FrontviewError, ValueError):
+    """A simulation was used out of order (stepped after its end, before its reset)."""
 
 
 class InputShapeError(FrontviewError, ValueError):

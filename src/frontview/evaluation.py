@@ -22,9 +22,13 @@ from typing import Any
 
 import numpy as np
 
-from ._validate import FloatArray, as_points, finite, positive, scalar_or_array
+from ._validate import MAX_COORDINATE, FloatArray, as_points, finite, positive, scalar_or_array
+from .errors import ParameterError
 
 __all__ = [
+    "MAX_SIGMA_RATIO",
+    "MIN_D_OPT",
+    "MIN_SIGMA_RATIO",
     "ViewSpec",
     "e_dist",
     "e_facing",
@@ -37,6 +41,13 @@ __all__ = [
 
 TWO_PI = 2.0 * math.pi
 
+MIN_D_OPT = 1e-6
+"""Smallest ``d_opt``; the largest is :data:`frontview._validate.MAX_COORDINATE` (1e9)."""
+MIN_SIGMA_RATIO = 1e-6
+"""Smallest ``sigma / d_opt``: a distance Gaussian a millionth of the distance wide."""
+MAX_SIGMA_RATIO = 1e6
+"""Largest ``sigma / d_opt``: beyond it eq. (1) is flat over any scene."""
+
 
 @dataclass(frozen=True)
 class ViewSpec:
@@ -45,10 +56,14 @@ class ViewSpec:
     Parameters
     ----------
     d_opt : float
-        Optimal camera-target distance, eq. (1); > 0. See
+        Optimal camera-target distance, eq. (1); in ``[1e-6, 1e9]``
+        (:data:`MIN_D_OPT`, :data:`~frontview._validate.MAX_COORDINATE`). See
         :func:`frontview.optics.optimal_distance` to derive it from a camera.
     sigma : float
-        Width of the distance Gaussian, eq. (1); > 0.
+        Width of the distance Gaussian, eq. (1); > 0, with ``sigma / d_opt`` in
+        ``[1e-6, 1e6]`` (:data:`MIN_SIGMA_RATIO`, :data:`MAX_SIGMA_RATIO`), the
+        domain in which eqs. (1)-(5), their gradients and the placement's Newton
+        steps stay in floating-point range.
     facing_offset : float, optional
         Desired angle between the target's facing direction and the direction
         from target to camera, radians. 0 (default) is the paper's frontal view,
@@ -67,7 +82,11 @@ class ViewSpec:
     >>> ViewSpec(2.0, -0.4)
     Traceback (most recent call last):
     ...
-    ValueError: ViewSpec.sigma must be > 0, got -0.4
+    frontview.errors.ParameterError: ViewSpec.sigma must be > 0, got -0.4
+    >>> ViewSpec(2.0, 1e-155)
+    Traceback (most recent call last):
+    ...
+    frontview.errors.ParameterError: ViewSpec.sigma must be in [2e-06, 2e+06] (1e-06 to 1e+06 ...
     """
 
     d_opt: float
@@ -80,11 +99,22 @@ class ViewSpec:
     def __post_init__(self) -> None:
         positive("ViewSpec", "d_opt", self.d_opt)
         positive("ViewSpec", "sigma", self.sigma)
+        if not MIN_D_OPT <= self.d_opt <= MAX_COORDINATE:
+            raise ParameterError(
+                f"ViewSpec.d_opt must be in [{MIN_D_OPT:g}, {MAX_COORDINATE:g}], "
+                f"got {self.d_opt!r}"
+            )
+        lo, hi = MIN_SIGMA_RATIO * self.d_opt, MAX_SIGMA_RATIO * self.d_opt
+        if not lo <= self.sigma <= hi:
+            raise ParameterError(
+                f"ViewSpec.sigma must be in [{lo:g}, {hi:g}] ({MIN_SIGMA_RATIO:g} to "
+                f"{MAX_SIGMA_RATIO:g} times d_opt), got {self.sigma!r}"
+            )
         finite("ViewSpec", "facing_offset", self.facing_offset)
         if self.fov is not None:
             positive("ViewSpec", "fov", self.fov)
             if self.fov > TWO_PI + 1e-12:
-                raise ValueError(f"ViewSpec.fov must be in (0, 2*pi], got {self.fov!r}")
+                raise ParameterError(f"ViewSpec.fov must be in (0, 2*pi], got {self.fov!r}")
         if self.max_range is not None:
             positive("ViewSpec", "max_range", self.max_range)
 
@@ -325,7 +355,7 @@ def evaluate_combined(cameras: Any, targets: Any, spec: ViewSpec) -> float | Flo
     """
     tgt = as_points(targets, "targets", 3)
     if tgt.ndim != 2 or tgt.shape[0] == 0:
-        raise ValueError(f"targets must have shape (K, 3) with K >= 1, got shape {tgt.shape}")
+        raise ParameterError(f"targets must have shape (K, 3) with K >= 1, got shape {tgt.shape}")
     cam = as_points(cameras, "cameras", 2)
     each = np.asarray(evaluate(cam[..., None, :], tgt, spec))
     out = each.prod(axis=-1)

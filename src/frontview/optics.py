@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 
 from ._validate import positive
+from .errors import ParameterError
 
 __all__ = ["field_of_view", "focal_length_px", "image_fraction", "optimal_distance"]
 
@@ -52,7 +53,7 @@ def optimal_distance(
     positive("optimal_distance", "target_height", target_height)
     positive("optimal_distance", "fill", fill)
     if fill > 1:
-        raise ValueError(f"optimal_distance.fill must be in (0, 1], got {fill!r}")
+        raise ParameterError(f"optimal_distance.fill must be in (0, 1], got {fill!r}")
     return focal_length * target_height / (fill * sensor_height)
 
 
@@ -99,5 +100,5 @@ def focal_length_px(*, fov: float, image_width_px: float) -> float:
     positive("focal_length_px", "fov", fov)
     positive("focal_length_px", "image_width_px", image_width_px)
     if fov >= math.pi:
-        raise ValueError(f"focal_length_px.fov must be < pi for a pinhole camera, got {fov!r}")
+        raise ParameterError(f"focal_length_px.fov must be < pi for a pinhole camera, got {fov!r}")
     return image_width_px / (2.0 * math.tan(fov / 2.0))

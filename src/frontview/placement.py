@@ -1,7 +1,9 @@
 """Optimal camera placement, eqs. (4) and (5).
 
-One target has a closed form: the camera stands ``d_opt`` in front of it along
-``phi + facing_offset`` and scores 1. For a group of targets the score
+One target has a closed form (:func:`front_optima`): the camera stands
+``d_opt`` in front of it along ``phi + facing_offset`` and scores 1; with a
+``max_range`` shorter than ``d_opt`` it stands at ``max_range`` instead, where
+eq. (1) is largest among the points in range. For a group of targets the score
 ``prod_k E_k`` is maximised from a small set of geometric seeds (each target's
 own optimum, their centroid, and every pairwise intersection of the
 ``d_opt`` rings), climbed together by a vectorised trust-region Newton method on
@@ -24,13 +26,18 @@ import numpy as np
 
 from ._newton_scalar import _LOG_FLOOR, climb_all
 from ._validate import FloatArray, as_points
-from .errors import InputShapeError
+from .errors import InputShapeError, ParameterError, PlanningError
 from .evaluation import ViewSpec, _evaluate_pairs, evaluate_combined
 
 __all__ = [
+    "GRID_BUDGET",
+    "MAX_GROUP_TARGETS",
+    "MAX_SEEDS",
     "UNIQUE_RTOL",
+    "WORK_BUDGET",
     "Placement",
     "PlacementBatch",
+    "front_optima",
     "grid_search_position",
     "optimal_position",
     "optimal_positions",
@@ -121,6 +128,50 @@ class PlacementBatch:
         return f"PlacementBatch(n={len(self)}, mean_score={float(np.mean(self.scores)):.4g})"
 
 
+def front_optima(targets: Any, spec: ViewSpec) -> tuple[FloatArray, FloatArray]:
+    """Eq. (4) for single targets in closed form: positions (K, 2) and scores (K,).
+
+    The facing term, eq. (2), is 1 along the ray ``phi + facing_offset`` from
+    the target and below 1 off it, while eq. (1) depends on the distance only:
+    the optimum is on that ray, at ``d_opt`` (score 1), or at ``max_range`` when
+    that is shorter (eq. 1 grows towards ``d_opt``, and beyond ``max_range``
+    E = 0), scoring ``exp(-0.5 ((max_range - d_opt) / sigma)^2)``. The point is
+    pulled in by a few units in the last place where rounding would put it
+    just beyond ``max_range``. This is the one closed form behind
+    :func:`optimal_position`, :func:`optimal_positions` for one-target groups,
+    the planner's singletons and :func:`frontview.policies.front_positions`.
+
+    Parameters
+    ----------
+    targets : array_like, shape (K, 3)
+    spec : ViewSpec
+
+    Examples
+    --------
+    >>> pos, score = front_optima([[0.0, 0.0, 0.0]], ViewSpec(2.0, 0.4, max_range=1.5))
+    >>> pos.round(12), score.round(6)  # exp(-0.5 (0.5 / 0.4)^2) = exp(-0.78125)
+    (array([[1.5, 0. ]]), array([0.457833]))
+    """
+    tgt = as_points(targets, "targets", 3).reshape(-1, 3)
+    dist = spec.d_opt if spec.max_range is None else min(spec.d_opt, spec.max_range)
+    psi = tgt[:, 2] + spec.facing_offset
+    unit = np.stack([np.cos(psi), np.sin(psi)], axis=-1)
+    goals = tgt[:, :2] + dist * unit
+    if spec.max_range is not None and spec.max_range < spec.d_opt:
+        # the kernel's own distance: a point rounded beyond max_range would score 0
+        lengths = np.full(len(tgt), float(dist))
+        for _ in range(64):
+            d = goals - tgt[:, :2]
+            over = np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]) > spec.max_range
+            if not over.any():
+                break
+            ulp = np.maximum(np.spacing(np.abs(tgt[over, :2]).max(axis=1)), np.spacing(dist))
+            lengths[over] -= 4.0 * ulp
+            goals[over] = tgt[over, :2] + lengths[over, None] * unit[over]
+    scores = _evaluate_pairs(goals, tgt, spec)
+    return goals, scores
+
+
 @functools.lru_cache(maxsize=64)
 def _pairs(k: int) -> tuple[np.ndarray, np.ndarray]:
     i, j = np.triu_indices(k, 1)
@@ -132,28 +183,55 @@ def _complex_targets(tgt: FloatArray, spec: ViewSpec) -> tuple[np.ndarray, np.nd
     return tgt[..., 0] + 1j * tgt[..., 1], np.exp(1j * (tgt[..., 2] + spec.facing_offset))
 
 
+def _seed_count(k: int, max_seeds: int) -> int:
+    """Seeds :func:`_seeds` makes for groups of ``k`` targets under ``max_seeds``."""
+    full = k + 1 + k * (k - 1)
+    if full <= max_seeds:
+        return full
+    own = min(k, max_seeds - 1)
+    return own + 1 + 2 * ((max_seeds - 1 - own) // 2)
+
+
 def _seeds(
-    tz: np.ndarray, f: np.ndarray, mask: np.ndarray, spec: ViewSpec
+    tz: np.ndarray, f: np.ndarray, mask: np.ndarray, spec: ViewSpec, max_seeds: int
 ) -> tuple[np.ndarray, np.ndarray]:
     """Seed points (B, S) complex and their validity (B, S).
 
     Each target's own optimum, their centroid, and both intersections of every
     pair of ``d_opt`` rings (the chord midpoint when the rings do not meet).
+    Past ``max_seeds`` (large groups: the pairs grow with ``K^2``) only the
+    closest pairs of each group give ring seeds, and beyond that only evenly
+    spaced targets give their own optimum.
     """
     b, k = mask.shape
     own = tz + spec.d_opt * f  # (B, K)
     centroid = (own * mask).sum(axis=1) / np.maximum(mask.sum(axis=1), 1)
-    seeds = [own, centroid[:, None]]
-    valid = [mask, np.ones((b, 1), dtype=bool)]
+    n_own = min(k, max_seeds - 1)
+    if n_own < k:  # thinned: evenly spaced targets of the group
+        cols = np.unique(np.linspace(0, k - 1, n_own).round().astype(np.int64))
+        seeds, valid = [own[:, cols], centroid[:, None]], [mask[:, cols], np.ones((b, 1), bool)]
+    else:
+        seeds, valid = [own, centroid[:, None]], [mask, np.ones((b, 1), dtype=bool)]
     if k > 1:
         i, j = _pairs(k)
-        zi = tz[:, i]
-        delta = tz[:, j] - zi
+        n_pairs = i.size if k + 1 + k * (k - 1) <= max_seeds else (max_seeds - 1 - n_own) // 2
+        if n_pairs < i.size and n_pairs > 0:
+            # the closest pairs of each group (rings that meet near both targets)
+            gap = np.where(mask[:, i] & mask[:, j], np.abs(tz[:, j] - tz[:, i]), np.inf)
+            pick = np.argpartition(gap, n_pairs - 1, axis=1)[:, :n_pairs]  # (B, n_pairs)
+            i, j = i[pick], j[pick]
+        elif n_pairs <= 0:
+            i = j = np.zeros((b, 0), dtype=np.int64)
+        else:
+            i, j = np.broadcast_to(i, (b, i.size)), np.broadcast_to(j, (b, j.size))
+        rows = np.arange(b)[:, None]
+        zi = tz[rows, i]
+        delta = tz[rows, j] - zi
         half = 0.5 * np.abs(delta)
         unit = delta / np.maximum(2.0 * half, 1e-12)
         mid = zi + half * unit
         across = 1j * np.sqrt(np.maximum(spec.d_opt**2 - half * half, 0.0)) * unit
-        pair_ok = mask[:, i] & mask[:, j]
+        pair_ok = mask[rows, i] & mask[rows, j]
         seeds += [mid + across, mid - across]
         valid += [pair_ok, pair_ok]
     points, ok = np.concatenate(seeds, axis=1), np.concatenate(valid, axis=1)
@@ -203,7 +281,7 @@ def _log_objective(
 
 def _newton_ascent(
     z: np.ndarray, tz: np.ndarray, f: np.ndarray, mask: np.ndarray, valid: np.ndarray,
-    spec: ViewSpec, *, xtol: float,
+    spec: ViewSpec, *, xtol: float, weights: FloatArray | None = None,
 ) -> tuple[np.ndarray, FloatArray, np.ndarray, int, int]:
     """Trust-region Newton ascent of the ``valid`` seeds ``z`` (B, S, complex) at once.
 
@@ -211,15 +289,16 @@ def _newton_ascent(
     seed merged into another's maximum, 0 for seeds not climbed), converged flags
     (True for seeds not climbed), iterations and evaluations. Seeds whose step
     turns non-finite (a degenerate spot such as two coincident targets) stop
-    where they are.
+    where they are. ``weights`` (B, K) count coincident targets merged into one
+    column (see :func:`_collapse`); None means the 0/1 ``mask``.
     """
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-        return _newton_loop(z, tz, f, mask, valid, spec, xtol)
+        return _newton_loop(z, tz, f, mask, valid, spec, xtol, weights)
 
 
 def _newton_loop(
     z: np.ndarray, tz: np.ndarray, f: np.ndarray, mask: np.ndarray, valid: np.ndarray,
-    spec: ViewSpec, xtol: float,
+    spec: ViewSpec, xtol: float, weights: FloatArray | None = None,
 ) -> tuple[np.ndarray, FloatArray, np.ndarray, int, int]:
     # a seed exactly on a target has no direction to it: nudge it in front of that target
     hit = (np.abs(z[:, :, None] - tz[:, None, :]) < 1e-9 * spec.d_opt) & mask[:, None, :]
@@ -227,7 +306,10 @@ def _newton_loop(
         z = z + (hit * f[:, None, :]).sum(axis=2) * (1e-3 * spec.d_opt)
     b, s = z.shape
     tz, f = np.ascontiguousarray(tz.T), np.ascontiguousarray(f.T)  # (K, B), see _log_objective
-    m = None if mask.all() else mask.T[:, :, None].astype(float)
+    if weights is not None:
+        m: FloatArray | None = np.ascontiguousarray(weights.T)[:, :, None]
+    else:
+        m = None if mask.all() else mask.T[:, :, None].astype(float)
 
     def objective(at: np.ndarray, rows: np.ndarray) -> tuple[np.ndarray, ...]:
         out = _log_objective(at[:, None], tz[:, rows], f[:, rows],
@@ -324,21 +406,113 @@ def _as_groups(targets: Any, mask: Any) -> tuple[FloatArray, np.ndarray]:
 #: :mod:`frontview._newton_scalar`): faster than numpy below this size
 SCALAR_MAX_PAIRS = 40
 
+MAX_SEEDS = 1024
+"""Most seeds climbed per group. The full set, ``K^2 + 1`` for K targets, fits up to
+K = 31; larger groups keep their closest pairs' ring seeds (see :func:`_seeds`)."""
+
+WORK_BUDGET = 1 << 18
+"""Seed-target pairs one Newton batch holds (about 50 MB of temporaries). Groups
+are climbed in chunks of rows within it, and a group too large for it climbs fewer
+seeds: the cost of a placement grows linearly with its number of targets."""
+
+MAX_GROUP_TARGETS = 1_000_000
+"""Most targets in one group; a larger request is refused before any work."""
+
+COINCIDENT = 1e-6
+"""Targets of one group closer than ``COINCIDENT * sigma`` and facing within
+``COINCIDENT`` radians of each other climb as one target counted several times
+(:func:`_collapse`): coincident targets cost the climb nothing extra. Their
+scores are still computed with every target."""
+
+_COLLAPSE_MIN = 4  # groups with fewer targets are not searched for coincident ones
+
+
+def _collapse(
+    tgt: FloatArray, mask: np.ndarray, spec: ViewSpec
+) -> tuple[FloatArray, np.ndarray, FloatArray] | None:
+    """Merge (near-)coincident targets of each group: packed targets, mask and weights.
+
+    Returns None when no two targets of a group coincide (the usual case: the
+    climb then runs on the targets as given). Otherwise targets (B, U, 3), mask
+    (B, U) and weights (B, U), the number of targets each column stands for;
+    the representative is the first target of its cell.
+    """
+    b, k = mask.shape
+    if k < _COLLAPSE_MIN:
+        return None
+    rows, cols = np.nonzero(mask)
+    pts = tgt[rows, cols]
+    origin = tgt[rows, mask.argmax(axis=1)[rows]]
+    step = COINCIDENT * spec.sigma
+    psi = np.mod(pts[:, 2] + spec.facing_offset, 2.0 * math.pi)
+    keys = np.stack([rows.astype(np.float64), np.floor((pts[:, 0] - origin[:, 0]) / step),
+                     np.floor((pts[:, 1] - origin[:, 1]) / step), np.floor(psi / COINCIDENT)],
+                    axis=1)
+    uniq, first, counts = np.unique(keys, axis=0, return_index=True, return_counts=True)
+    if uniq.shape[0] == rows.size:
+        return None
+    urow = uniq[:, 0].astype(np.int64)  # sorted by row first
+    per_row = np.bincount(urow, minlength=b)
+    u = int(per_row.max())
+    slot = np.arange(urow.size) - (np.cumsum(per_row) - per_row)[urow]
+    rep = pts[first]
+    packed = np.broadcast_to(rep[np.searchsorted(urow, np.arange(b))][:, None], (b, u, 3)).copy()
+    packed[urow, slot] = rep
+    weights = np.zeros((b, u))
+    weights[urow, slot] = counts
+    return packed, weights > 0, weights
+
 
 def _solve(
     tgt: FloatArray, mask: np.ndarray, spec: ViewSpec, unique_rtol: float, xtol: float
 ) -> dict[str, Any]:
-    tz, f = _complex_targets(tgt, spec)
-    seeds, valid = _seeds(tz, f, mask, spec)
-    if tgt.shape[0] == 1 and seeds.shape[1] * tgt.shape[1] <= SCALAR_MAX_PAIRS:
+    """Place B groups: merge coincident targets, bound the seeds, climb in chunks of rows."""
+    b, k = mask.shape
+    if k > MAX_GROUP_TARGETS:
+        raise PlanningError(
+            f"placement: a group of {k} targets exceeds the budget of {MAX_GROUP_TARGETS}"
+        )
+    merged = _collapse(tgt, mask, spec)
+    climb_tgt, climb_mask, weights = (tgt, mask, None) if merged is None else merged
+    u = climb_mask.shape[1]
+    max_seeds = max(2, min(MAX_SEEDS, WORK_BUDGET // max(u, k)))
+    s = _seed_count(u, max_seeds)
+    per_chunk = max(1, min(WORK_BUDGET // (s * max(u, k)), (16 * WORK_BUDGET) // (s * s)))
+    if per_chunk >= b:
+        return _solve_rows(tgt, mask, climb_tgt, climb_mask, weights, spec, unique_rtol, xtol,
+                           max_seeds)
+    parts = [
+        _solve_rows(tgt[c], mask[c], climb_tgt[c], climb_mask[c],
+                    None if weights is None else weights[c], spec, unique_rtol, xtol, max_seeds)
+        for c in (slice(a, a + per_chunk) for a in range(0, b, per_chunk))
+    ]
+    out = {key: np.concatenate([p[key] for p in parts]) for key in parts[0]
+           if key not in ("nit", "nfev")}
+    out["nit"] = max(p["nit"] for p in parts)
+    out["nfev"] = sum(p["nfev"] for p in parts)
+    return out
+
+
+def _solve_rows(
+    tgt: FloatArray, mask: np.ndarray, climb_tgt: FloatArray, climb_mask: np.ndarray,
+    weights: FloatArray | None, spec: ViewSpec, unique_rtol: float, xtol: float,
+    max_seeds: int,
+) -> dict[str, Any]:
+    """Seeds and climb on ``climb_tgt`` (merged coincident targets), scores on ``tgt``."""
+    ctz, cf = _complex_targets(climb_tgt, spec)
+    seeds, valid = _seeds(ctz, cf, climb_mask, spec, max_seeds)
+    if weights is None and tgt.shape[0] == 1 and seeds.shape[1] * tgt.shape[1] <= SCALAR_MAX_PAIRS:
         pts, lam, ok, nit, nfev = climb_all(
             seeds[0].tolist(), valid[0].tolist(),
-            [(complex(a), complex(b)) for a, b, m in zip(tz[0], f[0], mask[0], strict=True) if m],
+            [(complex(a), complex(b)) for a, b, m in zip(ctz[0], cf[0], mask[0], strict=True)
+             if m],
             d_opt=spec.d_opt, sigma=spec.sigma, xtol=xtol, max_iter=_MAX_ITER,
         )
         z, lam_max, done = np.array([pts]), np.array([lam]), np.array([ok])
     else:
-        z, lam_max, done, nit, nfev = _newton_ascent(seeds, tz, f, mask, valid, spec, xtol=xtol)
+        z, lam_max, done, nit, nfev = _newton_ascent(seeds, ctz, cf, climb_mask, valid, spec,
+                                                     xtol=xtol, weights=weights)
+    tz = ctz if weights is None else _complex_targets(tgt, spec)[0]
     b, s = z.shape
     p = np.stack([z.real, z.imag], axis=-1)
     # true scores, with the fov / max_range cut-offs; padding targets count as factor 1
@@ -435,9 +609,15 @@ def optimal_positions(
            [7.     , 5.     ]])
     """
     if not 0 <= unique_rtol < 1:
-        raise ValueError(f"unique_rtol must be in [0, 1), got {unique_rtol!r}")
+        raise ParameterError(f"unique_rtol must be in [0, 1), got {unique_rtol!r}")
     tgt, m = _as_groups(targets, mask)
     out = _solve(tgt, m, spec, unique_rtol, xtol)
+    if spec.max_range is not None and spec.max_range < spec.d_opt:
+        # the Newton ascent does not see max_range: one-target groups take the closed form
+        one = np.flatnonzero(m.sum(axis=1) == 1)
+        if one.size:
+            goals, scores = front_optima(tgt[one, m[one].argmax(axis=1)], spec)
+            out["positions"][one], out["scores"][one] = goals, scores
     return PlacementBatch(
         positions=out["positions"],
         scores=out["scores"],
@@ -447,6 +627,10 @@ def optimal_positions(
         n_iterations=out["nit"],
         converged=out["converged"],
     )
+
+
+GRID_BUDGET = 1 << 23
+"""Most camera-target pairs :func:`grid_search_position` evaluates (about 64 MB)."""
 
 
 def grid_search_position(
@@ -465,7 +649,8 @@ def grid_search_position(
     targets : array_like, shape (K, 3)
     spec : ViewSpec
     spacing : float, optional
-        Grid spacing; default ``spec.sigma / 40``.
+        Grid spacing; default ``spec.sigma / 40``. A grid that would evaluate more
+        than :data:`GRID_BUDGET` camera-target pairs is made coarser to fit.
     refine : bool, optional
         Polish the best grid point locally (default True).
 
@@ -487,8 +672,15 @@ def grid_search_position(
 
     tgt = as_points(targets, "targets", 3).reshape(-1, 3)
     step = spec.sigma / 40.0 if spacing is None else spacing
+    if not (isinstance(step, (int, float)) and math.isfinite(step) and step > 0):
+        raise ParameterError(f"spacing must be a finite number > 0, got {step!r}")
     lo = tgt[:, :2].min(axis=0) - spec.reach
     hi = tgt[:, :2].max(axis=0) + spec.reach
+    # estimated before it starts: past the budget the grid gets coarser, never larger
+    cells = (float(hi[0] - lo[0]) / step + 2.0) * (float(hi[1] - lo[1]) / step + 2.0)
+    budget = max(GRID_BUDGET // len(tgt), 64)
+    if cells > budget:
+        step *= math.sqrt(cells / budget)
     xs = np.arange(lo[0], hi[0] + step, step)
     ys = np.arange(lo[1], hi[1] + step, step)
     grid = np.stack(np.meshgrid(xs, ys), axis=-1)
@@ -544,16 +736,15 @@ def optimal_position(
     False
     """
     if not 0 <= unique_rtol < 1:
-        raise ValueError(f"unique_rtol must be in [0, 1), got {unique_rtol!r}")
+        raise ParameterError(f"unique_rtol must be in [0, 1), got {unique_rtol!r}")
     tgt = as_points(targets, "targets", 3)
     if tgt.ndim == 1:
         tgt = tgt[None]
     if tgt.ndim != 2 or tgt.shape[0] == 0:
         raise InputShapeError(f"targets must have shape (K, 3) with K >= 1, got shape {tgt.shape}")
     if tgt.shape[0] == 1:
-        psi = tgt[0, 2] + spec.facing_offset
-        pos = tgt[0, :2] + spec.d_opt * np.array([math.cos(psi), math.sin(psi)])
-        score = float(evaluate_combined(pos, tgt, spec))
+        goals, scores = front_optima(tgt, spec)
+        pos, score = goals[0], float(scores[0])
         return Placement(pos, score, True, pos[None], np.array([score]), 0, 1, True, "closed-form")
     out = _solve(tgt[None], np.ones((1, tgt.shape[0]), dtype=bool), spec, unique_rtol, xtol)
     order = out["order"][0]

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .errors import ParameterTypeError
+
 Seed = int | np.random.Generator | None
 
 __all__ = ["Seed", "make_rng"]
@@ -18,5 +20,5 @@ def make_rng(seed: Seed = None) -> np.random.Generator:
     True
     """
     if isinstance(seed, bool):
-        raise TypeError(f"seed must be an int, a Generator or None, got {seed!r}")
+        raise ParameterTypeError(f"seed must be an int, a Generator or None, got {seed!r}")
     return np.random.default_rng(seed)

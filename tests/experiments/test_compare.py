@@ -3,15 +3,19 @@
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 import pytest
+import yaml
 from matplotlib.figure import Figure
 
 from frontview.errors import PlanningError, ScenarioError
 from frontview.experiments import SerialExecutor, compare_policies, paired_difference
 from frontview.experiments.compare import TABLE_METRICS, policy_grid
-from frontview.experiments.plots import plot_comparison, plot_tradeoff
+from frontview.experiments.plots import plot_comparison, plot_tradeoff, plotted_metrics
+from frontview.experiments.sweep import IdenticalRunsWarning
+from frontview.scenario.io import builtin_text
 
 GEN = {"n_cameras": 3, "n_targets": 2, "duration": 3.0, "battery_capacity": 1.0,
        "idle_power": 0.2}
@@ -55,13 +59,14 @@ def test_first_depletion_cell_shows_missing_runs():
 
 def test_plots(cmp):
     fig = Figure()
-    art = plot_comparison(cmp, axes=list(fig.subplots(1, len(TABLE_METRICS))))
+    art = plot_comparison(cmp, axes=list(fig.subplots(1, len(TABLE_METRICS))),
+                          metrics=[m for m, _ in TABLE_METRICS])
     assert len(art["bars"]) == len(TABLE_METRICS)
     assert all(len(b) == 3 for b in art["bars"])
     heights = [bar.get_height() for bar in art["bars"][0]]
     np.testing.assert_allclose(heights, [cmp.interval(p, "mean_evaluation").mean
                                          for p in cmp.policies])
-    with pytest.raises(ValueError, match="axes must hold 6 Axes, got 1"):
+    with pytest.raises(ValueError, match=r"axes must hold 6 Axes \(one per metric"):
         plot_comparison(cmp, axes=[fig.add_subplot()])
     tr = plot_tradeoff(cmp, ax=Figure().add_subplot())
     assert [t.get_text() for t in tr["ax"].get_legend().get_texts()] == list(cmp.labels)
@@ -88,3 +93,33 @@ def test_policy_grid_keeps_the_scenarios_options():
 def test_errors(call, error, match):
     with pytest.raises(error, match=match):
         call()
+
+
+def test_no_empty_first_depletion_panel():
+    # batteries that never run out: no run has a first depletion, so no panel for it
+    big = compare_policies(None, ["nearest", "paper"], seeds=[0, 1], executor=SerialExecutor(),
+                           generator={**GEN, "battery_capacity": 1e6, "duration": 1.0})
+    shown = [m for m, _ in plotted_metrics(big)]
+    assert "first_depletion" not in shown and len(shown) == len(TABLE_METRICS) - 1
+    art = plot_comparison(big)
+    assert art["metrics"] == shown and len(art["axes"]) == len(shown)
+    assert "not drawn (no value in any run): first depletion" in \
+        art["axes"][0].figure.get_suptitle()
+    assert all(len(ax.patches) == 2 for ax in art["axes"])  # every panel has its bars
+
+
+def test_identical_seeds_warn_and_say_so_in_the_note():
+    # paper-fig4 has no randomness: every seed gives the same run
+    doc = {**yaml.safe_load(builtin_text("paper-fig4"))}
+    doc["sim"] = {**doc["sim"], "duration": 1.0}
+    with pytest.warns(IdenticalRunsWarning, match="all 3 seeds gave identical runs for nearest"):
+        same = compare_policies(doc, ["nearest"], seeds=3, executor=SerialExecutor())
+    assert same.identical_policies == ("nearest",)
+    assert same.interval("nearest", "coverage").low == same.interval("nearest", "coverage").high
+    assert "Warning: all 3 seeds gave identical runs" in same.note()
+    assert "zero width" in same.to_markdown()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", IdenticalRunsWarning)  # random targets: no warning
+        varied = compare_policies(None, ["nearest"], seeds=[0, 1], executor=SerialExecutor(),
+                                  generator={**GEN, "duration": 1.0})
+    assert varied.identical_policies == () and "Warning" not in varied.note()

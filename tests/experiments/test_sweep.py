@@ -223,3 +223,32 @@ def test_serial_executor_delivers_exceptions():
     with pytest.raises(ZeroDivisionError):
         fut.result()
     assert np.isfinite(SerialExecutor().submit(math.sqrt, 4.0).result())
+
+
+def test_serial_progress_is_live():
+    # with SerialExecutor every run is reported as it finishes, not all at the end
+    spec = small_spec()
+    finished = []
+    real = sweep_mod.run_task
+
+    def counting(task):
+        row = real(task)
+        finished.append(task.index)
+        return row
+
+    seen = []
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(sweep_mod, "run_task", counting)
+        run_sweep(spec, executor=SerialExecutor(),
+                  progress=lambda d, t: seen.append((d, len(finished))))
+    assert seen == [(0, 0), (1, 1), (2, 2), (3, 3), (4, 4)]
+
+
+def test_identical_seeds_are_found_and_warned():
+    spec = small_spec()  # paper-fig4: no randomness, so both seeds of each point agree
+    with pytest.warns(sweep_mod.IdenticalRunsWarning, match="all 2 seeds gave identical runs"):
+        result = run_sweep(spec, executor=SerialExecutor())
+    assert result.identical_points() == [0, 1]
+    assert "policy=paper" in result.identical_note()
+    single = run_sweep(small_spec(seeds=[0]), executor=SerialExecutor())
+    assert single.identical_points() == [] and single.identical_note() is None

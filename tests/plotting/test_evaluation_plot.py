@@ -59,3 +59,25 @@ def test_both_panels(trace, monkeypatch):
     assert given["top"]["ax"] is a and given["bottom"]["ax"] is b
     with pytest.raises(ValueError, match="axes must be two Axes"):
         plot_evaluation(trace, axes=[a])
+
+
+def test_world_panel_says_why_the_single_camera_curve_is_zero(crowd):
+    from frontview.plotting.evaluation import single_camera_note
+
+    out = plot_single_camera_best(crowd)
+    assert "no single camera sees all the objects" in out["note"]
+    assert out["note"] == single_camera_note(crowd)
+    assert "Note:" in out["legend"].get_title().get_text()
+    # the share of present objects viewed at the threshold is drawn instead
+    share = out["viewed"].get_ydata()
+    present = crowd.present.sum(axis=1)
+    np.testing.assert_allclose(share[present > 0], 1.0)  # 0.8 >= 0.5 for everyone present
+    assert np.isnan(share[present == 0]).all()
+    # the number present is drawn on a second axis
+    np.testing.assert_array_equal(out["present"].get_ydata(), present)
+    assert out["legend"].get_window_extent().x0 >= out["ax"].get_window_extent().x1
+
+
+def test_no_note_when_the_curve_is_informative(trace):
+    out = plot_single_camera_best(trace)
+    assert out["note"] is None and out["viewed"] is None and out["present"] is None

@@ -11,25 +11,26 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from frontview import ViewSpec
-from frontview.errors import PlanningError
+from frontview.errors import ParameterError, PlanningError, UnknownNameError
 from frontview.evaluation import evaluate
 from frontview.policies import (
+    POLICIES,
     AcmommtPolicy,
     NearestPolicy,
+    PaperOptions,
     PolicyContext,
     StaticPolicy,
     TeamPlan,
-    get_policy,
     make_policy,
     plan_from_observer,
     predict_target_poses,
     register_policy,
     static_layout,
 )
-from frontview.policies.base import NoOptions
+from frontview.policies.registry import option_names
 from frontview.policies.static import assign_stations
 from frontview.rng import make_rng
-from frontview.scheduling import EnergyPolicy, Planner
+from frontview.scheduling import EnergyRule, Planner
 from frontview.targets import RandomWalk
 
 SPEC = ViewSpec(0.6, 0.12)
@@ -153,7 +154,7 @@ def test_layout_prediction_never_sees_the_run():
     a = predict_target_poses([walk], times, draws=2, seed=0)
     b = predict_target_poses([walk], times, draws=2, seed=0)
     assert np.array_equal(a, b) and not np.array_equal(a[0], a[1])
-    # the simulator's stream of target 0 for run seed 0 (Simulator.run spawns these)
+    # the simulator's stream of target 0 for run seed 0 (Simulation.reset spawns these)
     run = walk.sample(times, make_rng(0).spawn(2)[0].spawn(1)[0])
     assert not np.allclose(a[0, :, 0], run)
     with pytest.raises(PlanningError, match="draws must be an int >= 1"):
@@ -164,7 +165,8 @@ def test_build_static_needs_a_prediction():
     with pytest.raises(PlanningError, match=r"needs PolicyContext\.robots"):
         make_policy("static", PolicyContext(spec=SPEC))
     ctx = PolicyContext(spec=SPEC, robots=[[0, 0, 0]])
-    with pytest.raises(PlanningError, match=r"needs PolicyContext\.targets and duration"):
+    with pytest.raises(PlanningError,
+                       match=r"needs PolicyContext\.targets \(or traffic\) and duration"):
         make_policy("static", ctx)
     assert make_policy("static", ctx, layout="initial").positions is None
 
@@ -252,36 +254,44 @@ def test_team_plan_to_dict_lists_holds():
 # --- registry -------------------------------------------------------------------------------
 
 def test_planner_policies_are_the_paper_scheduler():
-    ctx = PolicyContext(spec=SPEC, threshold=0.4, hysteresis=0.1)
-    paper = make_policy("paper", ctx)
+    ctx = PolicyContext(spec=SPEC)
+    paper = make_policy("paper", ctx, threshold=0.4, hysteresis=0.1)
     assert isinstance(paper, Planner) and paper.policy.name == "greedy"
     assert (paper.threshold, paper.hysteresis) == (0.4, 0.1)
-    assert make_policy("hungarian", ctx).policy.name == "hungarian"
-    assert make_policy("energy", ctx, weight=0.3).policy == EnergyPolicy(weight=0.3)
+    assert make_policy("paper", ctx, assignment="hungarian").policy.name == "hungarian"
+    assert (make_policy("paper", ctx, assignment="energy", energy_weight=0.3).policy
+            == EnergyRule(weight=0.3))
 
 
-@pytest.mark.parametrize(("name", "options", "match"), [
-    ("closest", {}, r"unknown policy 'closest'.*valid: acmommt, energy, hungarian, nearest, "
-                    r"paper, static"),
-    ("paper", {"weight": 1.0}, r"policy 'paper' has no option 'weight'; valid: \(none\)"),
-    ("energy", {"weight": -2.0}, "EnergyOptions.weight must be >= 0, got -2.0"),
-    ("static", {"layout": "grid"}, "StaticOptions.layout must be one of"),
-    ("static", {"draws": 0}, "StaticOptions.draws must be an int >= 1, got 0"),
+@pytest.mark.parametrize(("name", "options", "error", "match"), [
+    ("closest", {}, UnknownNameError,
+     r"unknown policy 'closest'.*\(choose from acmommt, nearest, paper, static\)"),
+    ("energy", {}, UnknownNameError, r"unknown policy 'energy'"),
+    ("paper", {"weight": 1.0}, PlanningError,
+     r"policy 'paper' has no option 'weight'; did you mean 'energy_weight'\? "
+     r"\(choose from threshold, assignment, energy_weight, hysteresis\)"),
+    ("paper", {"assignment": "energy", "energy_weight": -2.0}, PlanningError,
+     "PaperOptions.energy_weight must be >= 0, got -2.0"),
+    ("static", {"layout": "grid"}, PlanningError, "StaticOptions.layout must be one of"),
+    ("static", {"draws": 0}, PlanningError, "StaticOptions.draws must be an int >= 1, got 0"),
 ])
-def test_make_policy_errors(name, options, match):
-    with pytest.raises(PlanningError, match=match):
+def test_make_policy_errors(name, options, error, match):
+    with pytest.raises(error, match=match):
         make_policy(name, PolicyContext(spec=SPEC), **options)
 
 
 def test_register_rejects_duplicates():
-    with pytest.raises(ValueError, match="'paper' is empty or already registered"):
-        register_policy("paper", options=NoOptions, summary="again")(lambda c, o: None)
-    assert get_policy("acmommt").option_names()[0] == "too_close"
+    class Again:
+        name = "paper"
+        summary = "again"
+
+    with pytest.raises(ParameterError, match="a policy named 'paper' is already registered"):
+        register_policy(Again)
+    assert POLICIES["paper"] is not Again
+    assert option_names(POLICIES.lookup("acmommt"))[0] == "too_close"
 
 
 @pytest.mark.parametrize(("kwargs", "match"), [
-    ({"threshold": 0.0}, r"PolicyContext.threshold must be in \(0, 1\]"),
-    ({"hysteresis": 1.0}, r"PolicyContext.hysteresis must be in \[0, 1\)"),
     ({"plan_dt": 0.0}, "PolicyContext.plan_dt must be > 0"),
     ({"duration": -1.0}, "PolicyContext.duration must be > 0"),
     ({"targets": ["walk"]}, "PolicyContext.targets must be MotionModel"),
@@ -290,3 +300,15 @@ def test_register_rejects_duplicates():
 def test_context_validation(kwargs, match):
     with pytest.raises(PlanningError, match=match):
         PolicyContext(**{"spec": SPEC, **kwargs})
+
+
+# threshold and hysteresis moved from the context to the paper policy's options
+@pytest.mark.parametrize(("kwargs", "match"), [
+    ({"threshold": 0.0}, r"PaperOptions.threshold must be in \(0, 1\]"),
+    ({"hysteresis": 1.0}, r"PaperOptions.hysteresis must be in \[0, 1\)"),
+])
+def test_paper_options_validation(kwargs, match):
+    with pytest.raises(PlanningError, match=match):
+        PaperOptions(**kwargs)
+    with pytest.raises(PlanningError, match=match):
+        make_policy("paper", PolicyContext(spec=SPEC), **kwargs)

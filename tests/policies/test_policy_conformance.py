@@ -10,9 +10,16 @@ import pytest
 from frontview import ViewSpec
 from frontview.controllers import TrackingController
 from frontview.errors import InputShapeError, PlanningError
-from frontview.policies import POLICIES, Policy, PolicyContext, make_policy, policy_names
+from frontview.policies import (
+    POLICIES,
+    Policy,
+    PolicyContext,
+    parse_policy_spec,
+    policy_names,
+)
 from frontview.scheduling import Plan
-from frontview.sim import SimConfig, Simulator
+from frontview.config import SimConfig
+from frontview.sim import Simulation
 from frontview.targets import ConstantVelocity, RandomWalk
 
 SPEC = ViewSpec(0.6, 0.12)
@@ -22,10 +29,19 @@ MODELS = (
     RandomWalk(start=(1.5, 1.5), speed=0.05, turn_std=0.5, bounds=((0, 0), (3, 3))),
 )
 CONTEXT = PolicyContext(spec=SPEC, robots=START, targets=MODELS, duration=4.0, plan_dt=0.5)
+# every registered policy, and the paper's with each of its other assignment rules
+# (the former "hungarian" and "energy" policies)
+VARIANTS = [*policy_names(), "paper:assignment=hungarian", "paper:assignment=energy"]
+
+
+def build(variant):
+    choice = parse_policy_spec(variant)
+    return choice.build(CONTEXT)
 
 
 def test_registry_holds_the_issue_policies():
-    assert policy_names() == ("acmommt", "energy", "hungarian", "nearest", "paper", "static")
+    # the old "energy" and "hungarian" policies are "paper" with an assignment option
+    assert policy_names() == ("acmommt", "nearest", "paper", "static")
 
 
 def random_inputs(rng, m, k):
@@ -55,9 +71,9 @@ def check_plan(plan, robots, targets, available):
     assert np.all((plan.scores >= 0) & (plan.scores <= 1))
 
 
-@pytest.mark.parametrize("name", policy_names())
+@pytest.mark.parametrize("name", VARIANTS)
 def test_policy_conformance(name):
-    policy = make_policy(name, CONTEXT)
+    policy = build(name)
     assert isinstance(policy, Policy)
     clone = pickle.loads(pickle.dumps(policy))  # process pools and Dask ship policies
     rng = np.random.default_rng(11)
@@ -78,9 +94,9 @@ def test_policy_conformance(name):
     assert np.all(nobody.observer() == -1) and np.all(np.isnan(nobody.robot_goals()))
 
 
-@pytest.mark.parametrize("name", policy_names())
+@pytest.mark.parametrize("name", VARIANTS)
 def test_policy_rejects_bad_inputs(name):
-    policy = make_policy(name, CONTEXT)
+    policy = build(name)
     targets = [[0.0, 0.0, 0.0]]
     with pytest.raises(InputShapeError, match=r"available must have shape \(4,\)"):
         policy.plan(START, targets, available=[True, False])
@@ -90,22 +106,22 @@ def test_policy_rejects_bad_inputs(name):
         policy.plan(START, targets, energy_used=[-1.0, 0.0, 0.0, 0.0])
 
 
-@pytest.mark.parametrize("name", policy_names())
+@pytest.mark.parametrize("name", VARIANTS)
 def test_policy_drives_the_simulator(name):
-    policy = make_policy(name, CONTEXT)
-    sim = Simulator(spec=SPEC, planner=policy, controller=TrackingController(), robots=START,
+    policy = build(name)
+    sim = Simulation(spec=SPEC, policy=policy, controller=TrackingController(), robots=START,
                     targets=MODELS, config=SimConfig(duration=4.0, dt=0.05, plan_dt=0.5))
     trace = sim.run(seed=3)
     assert trace.observer.shape == (81, 2)
     assert np.all(np.isfinite(trace.robots))
     assert np.all((trace.target_eval >= 0) & (trace.target_eval <= 1))
-    again = Simulator(spec=SPEC, planner=make_policy(name, CONTEXT),
-                      controller=TrackingController(), robots=START, targets=MODELS,
-                      config=SimConfig(duration=4.0, dt=0.05, plan_dt=0.5)).run(seed=3)
+    again = Simulation(spec=SPEC, policy=build(name),
+                       controller=TrackingController(), robots=START, targets=MODELS,
+                       config=SimConfig(duration=4.0, dt=0.05, plan_dt=0.5)).run(seed=3)
     assert trace.equals(again), "same seed, different trace"
 
 
 def test_every_entry_documents_itself():
-    for entry in POLICIES.values():
-        assert entry.summary and entry.build.__doc__
-        entry.options()  # every option has a default
+    for cls in POLICIES.values():
+        assert cls.summary and cls.from_context.__doc__
+        cls.Options()  # every option has a default

@@ -7,15 +7,14 @@ import copy
 import pytest
 
 from frontview.errors import ScenarioError
-from frontview.policies import AcmommtPolicy, NearestPolicy, StaticPolicy
-from frontview.scenario import build_planner, build_simulator, parse_scenario
-from frontview.scheduling import EnergyPolicy, Planner
+from frontview.policies import AcmommtPolicy, NearestPolicy, PaperOptions, StaticPolicy
+from frontview.scenario import build_policy, build_simulation, parse_scenario
+from frontview.scheduling import EnergyRule, Planner
 
 BASE = {
     "name": "tiny",
     "sim": {"duration": 1.0, "dt": 0.05, "plan_dt": 0.25},
     "view": {"d_opt": 0.6, "sigma": 0.12},
-    "planner": {"threshold": 0.5, "hysteresis": 0.1},
     "robots": [{"position": [0.0, 0.6]}, {"position": [1.0, 0.0]}],
     "targets": [{"kind": "constant_velocity", "start": [0.0, 0.0], "velocity": [0.05, 0.0]}],
 }
@@ -30,8 +29,16 @@ def scenario_with(policy):
 
 def test_no_policy_key_keeps_the_planner():
     sc = scenario_with(None)
-    assert sc.policy is None
-    assert isinstance(build_planner(sc), Planner)
+    assert (sc.policy.kind, sc.policy.options) == ("paper", PaperOptions())
+    assert isinstance(build_policy(sc), Planner)
+
+
+def test_the_old_planner_section_is_an_error():
+    doc = copy.deepcopy(BASE)
+    doc["planner"] = {"threshold": 0.5, "hysteresis": 0.1}
+    with pytest.raises(ScenarioError, match=r"tiny.yaml: planner: the planner section is now "
+                                            r"part of policy"):
+        parse_scenario(doc, file="tiny.yaml")
 
 
 @pytest.mark.parametrize(("value", "kind"), [
@@ -42,27 +49,35 @@ def test_no_policy_key_keeps_the_planner():
 ])
 def test_policy_key_builds_that_policy(value, kind):
     sc = scenario_with(value)
-    policy = build_planner(sc)
+    policy = build_policy(sc)
     assert isinstance(policy, kind)
-    trace = build_simulator(sc).run(seed=0)
+    trace = build_simulation(sc).run(seed=0)
     assert trace.meta["policy"]["kind"] == sc.policy.kind
 
 
 def test_policy_options_reach_the_policy_and_the_context():
-    energy = build_planner(scenario_with({"kind": "energy", "weight": 0.25}))
-    assert isinstance(energy, Planner) and energy.policy == EnergyPolicy(weight=0.25)
-    assert energy.hysteresis == 0.1  # from planner.hysteresis
-    assert build_planner(scenario_with({"kind": "acmommt", "step": 0.2})).profile.step == 0.2
+    energy = build_policy(scenario_with({"kind": "paper", "assignment": "energy",
+                                         "energy_weight": 0.25, "hysteresis": 0.1}))
+    assert isinstance(energy, Planner) and energy.policy == EnergyRule(weight=0.25)
+    assert energy.hysteresis == 0.1  # from policy.hysteresis
+    assert build_policy(scenario_with({"kind": "acmommt", "step": 0.2})).profile.step == 0.2
 
 
 @pytest.mark.parametrize(("value", "match"), [
-    ("greedy", r"tiny.yaml: policy: expected one of acmommt, energy, hungarian, nearest, "
-               r"paper, static, found 'greedy'"),
+    ("greedy", r"tiny.yaml: policy: expected one of acmommt, nearest, paper, static, "
+               r"found 'greedy'"),
     ("papr", r"found 'papr'; did you mean 'paper'\?"),
-    ({"kind": "enrgy"}, r"policy.kind: expected one of .*found 'enrgy'; did you mean 'energy'"),
-    ({"weight": 1.0}, r"tiny.yaml: policy.kind: missing required key \(expected one of acmommt"),
-    ({"kind": "energy", "wieght": 1.0}, r"policy.wieght: unknown key; did you mean 'weight'\?"),
-    ({"kind": "energy", "weight": -1}, r"policy.weight: expected >= 0, found -1"),
+    ({"kind": "nearst"}, r"policy.kind: expected one of .*found 'nearst'; did you mean 'nearest'"),
+    ({"kind": "energy"}, r"policy.kind: expected one of acmommt, nearest, paper, static, "
+                         r"found 'energy'"),
+    ({"energy_weight": 1.0},
+     r"tiny.yaml: policy.kind: missing required key \(expected one of acmommt"),
+    ({"kind": "paper", "assignment": "energy", "weight": 1.0},
+     r"policy.weight: unknown key; did you mean 'energy_weight'\?"),
+    ({"kind": "paper", "assignment": "enrgy"},
+     r"tiny.yaml: policy: unknown assignment rule 'enrgy'; did you mean 'energy'\?"),
+    ({"kind": "paper", "assignment": "energy", "energy_weight": -1},
+     r"policy.energy_weight: expected >= 0, found -1"),
     ({"kind": "static", "layout": 3}, r"policy.layout: expected a string, found 3"),
     (3, r"tiny.yaml: policy: expected one of acmommt.*found 3"),
 ])
@@ -76,4 +91,4 @@ def test_build_errors_name_the_policy_section():
     doc["policy"] = {"kind": "acmommt", "too_close": 5.0}
     sc = parse_scenario(doc, file="tiny.yaml")  # the distances are checked when built
     with pytest.raises(ScenarioError, match=r"tiny.yaml: policy: AcmommtPolicy needs 0 < "):
-        build_planner(sc)
+        build_policy(sc)

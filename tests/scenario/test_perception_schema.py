@@ -16,9 +16,8 @@ from frontview.perception import (
     RobotLocalizer,
     TargetEstimator,
 )
-from frontview.scenario import build_simulator, parse_scenario
+from frontview.scenario import build_simulation, parse_scenario
 from frontview.scenario.build import simulate
-from frontview.sim.estimator import GroundTruth
 from frontview.sim.perception_hooks import WithFixedObservers
 
 BASE = {
@@ -56,8 +55,8 @@ def parse(section):
 def test_without_a_section_perception_is_perfect_and_old_files_are_unchanged():
     sc = parse_scenario(copy.deepcopy(BASE), file="s.yaml")
     assert sc.perception is None
-    sim = build_simulator(sc)
-    assert isinstance(sim.estimator, GroundTruth) and isinstance(sim.localizer, PerfectLocalizer)
+    sim = build_simulation(sc)
+    assert isinstance(sim.estimator, PerfectTargets) and isinstance(sim.localizer, PerfectLocalizer)
     assert "perception" not in simulate(sc, seed=0).meta
 
 
@@ -84,7 +83,7 @@ def test_detector_null_solves_plain_eq6():
 
 def test_build_gives_fresh_estimators_and_a_run_records_estimates():
     sc = parse(FULL)
-    a, b = build_simulator(sc), build_simulator(sc)
+    a, b = build_simulation(sc), build_simulation(sc)
     assert isinstance(a.estimator, WithFixedObservers)
     assert isinstance(a.estimator.inner, TargetEstimator)
     assert isinstance(a.localizer, RobotLocalizer)
@@ -98,10 +97,10 @@ def test_build_gives_fresh_estimators_and_a_run_records_estimates():
 
 
 def test_plain_kalman_without_observers_is_the_estimator_itself():
-    sim = build_simulator(parse({"targets": "kalman"}))
+    sim = build_simulation(parse({"targets": "kalman"}))
     assert isinstance(sim.estimator, TargetEstimator)
     assert isinstance(sim.localizer, PerfectLocalizer)
-    assert isinstance(build_simulator(parse({})).estimator, PerfectTargets)
+    assert isinstance(build_simulation(parse({})).estimator, PerfectTargets)
 
 
 @pytest.mark.parametrize(("section", "message"), [

@@ -12,8 +12,7 @@ import yaml
 from frontview.controllers import PointController, TrackingController
 from frontview.errors import ScenarioError
 from frontview.scenario import (
-    build_planner,
-    build_simulator,
+    build_simulation,
     builtin_names,
     builtin_text,
     load_scenario,
@@ -69,8 +68,8 @@ def test_a_valid_file_loads_with_degrees_converted_and_defaults_merged(tmp_path)
     assert sc.view.fov == pytest.approx(math.pi / 2)
     assert sc.controller == PointController(k_rho=2.0)
     assert sc.targets[1] == Waypoints(points=((0, 0), (1, 0)), speed=0.1, facing=math.pi / 4)
-    assert sc.planner.threshold == 0.5 and sc.sim.goal_motion == "extrapolate"
-    sim = build_simulator(sc)
+    assert sc.policy.threshold == 0.5 and sc.sim.goal_motion == "extrapolate"
+    sim = build_simulation(sc)
     assert sim.n_robots == 3 and sim.limits.max_speed.tolist() == [0.3, 0.3, 0.2]
 
 
@@ -153,16 +152,20 @@ ERRORS = [
     (lambda d: d["view"].update(fov=1.0), r"view\.fov: unknown key; did you mean 'fov_deg'\?"),
     (lambda d: d["view"].pop("d_opt"), r"view\.d_opt: missing required key"),
     (
-        lambda d: d.update(planner={"threshold": 2.0}),
-        r"planner\.threshold: expected in \(0, 1\], found 2.0",
+        lambda d: d.update(policy={"kind": "paper", "threshold": 2.0}),
+        r"policy\.threshold: expected in \(0, 1\], found 2.0",
     ),
     (
-        lambda d: d.update(planner={"hysteresis": -1}),
-        r"planner\.hysteresis: expected >= 0, found -1",
+        lambda d: d.update(policy={"kind": "paper", "hysteresis": -1}),
+        r"policy\.hysteresis: expected in \[0, 1\), found -1",
     ),
     (
-        lambda d: d.update(planner={"assignment": 3}),
-        r"planner\.assignment: expected a string, found 3",
+        lambda d: d.update(policy={"kind": "paper", "assignment": 3}),
+        r"policy\.assignment: expected a string, found 3",
+    ),
+    (
+        lambda d: d.update(planner={"threshold": 0.5}),
+        r"s\.yaml: planner: the planner section is now part of policy",
     ),
     (
         lambda d: d.update(controller={"kind": "kanayma"}),
@@ -252,10 +255,11 @@ def test_duplicate_keys_are_rejected(tmp_path):
         load_scenario(write(tmp_path, text))
 
 
-def test_unknown_planner_policy_fails_when_the_planner_is_built(tmp_path):
-    sc = load_changed(tmp_path, lambda d: d.update(planner={"assignment": "gredy"}))
-    with pytest.raises(ScenarioError, match=r"s\.yaml: planner: .*gredy"):
-        build_planner(sc)
+def test_unknown_assignment_rule_fails_when_the_file_is_read(tmp_path):
+    # a misspelt option is an error whatever else the file says (issue 11)
+    with pytest.raises(ScenarioError, match=r"s\.yaml: policy: .*gredy"):
+        load_changed(tmp_path, lambda d: d.update(policy={"kind": "paper",
+                                                           "assignment": "gredy"}))
 
 
 def test_unknown_names_and_missing_files():
@@ -274,7 +278,7 @@ def test_builtins_ship_inside_the_package_and_load():
         assert sc.name == name and sc.source == f"builtin:{name}"
         assert sc.description
         assert "Numbering" in builtin_text(name)  # the set-up is documented in comments
-        build_simulator(sc)
+        build_simulation(sc)
 
 
 def test_random_walk_degrees_in_files(tmp_path):

@@ -10,9 +10,9 @@ import pytest
 import yaml
 
 from frontview.errors import ScenarioError
-from frontview.scenario import build_planner, build_simulator, load_scenario
-from frontview.sim.visitors import ArrivalProcess, Visitor
-from frontview.sim.world_mode import IdlePolicy
+from frontview.config import IdlePolicy
+from frontview.scenario import build_policy, build_simulation, load_scenario
+from frontview.targets.visitors import ArrivalProcess, Visitor
 from frontview.world import Region
 
 WORLD = {
@@ -63,13 +63,13 @@ def test_a_world_scenario_loads_into_typed_objects(tmp_path):
     assert sc.idle == IdlePolicy(kind="busy-paths", cell=0.25)
     assert sc.targets == ()  # traffic brings them
     # the planner places inside the world, 0.2 m (radius + margin) clear of walls
-    placer = build_planner(sc).placer
+    placer = build_policy(sc).placer
     assert isinstance(placer, functools.partial) and placer.args == (sc.world,)
     assert placer.keywords == {"clearance": pytest.approx(0.2)}
-    sim = build_simulator(sc)
+    sim = build_simulation(sc)
     assert sim.world is sc.world and sim.traffic is sc.traffic and sim.idle is sc.idle
     trace = sim.run(seed=0)
-    assert trace.meta["world"] == sc.world.to_mapping()
+    assert trace.world.to_mapping() == sc.world.to_mapping()
 
 
 def test_idle_as_a_plain_name_and_worlds_without_extras(tmp_path):
@@ -93,8 +93,8 @@ def test_without_a_world_nothing_changes(tmp_path):
         d["targets"] = [{"kind": "constant_velocity", "start": [1, 4], "velocity": [0.1, 0]}]
 
     sc = load_changed(tmp_path, plane)
-    assert sc.world is None and build_planner(sc).placer is None
-    assert build_simulator(sc).world is None
+    assert sc.world is None and build_policy(sc).placer is None
+    assert build_simulation(sc).world is None
 
 
 def rect(i, value):

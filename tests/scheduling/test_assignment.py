@@ -12,15 +12,15 @@ from hypothesis import strategies as st
 
 from frontview import PlanningError
 from frontview.scheduling.assignment import (
-    AssignmentPolicy,
+    AssignmentRule,
     AssignmentProblem,
-    EnergyPolicy,
+    EnergyRule,
     apply_hysteresis,
     greedy_match,
-    make_policy,
+    make_assignment_rule,
     optimal_match,
-    policy_names,
-    register_policy,
+    assignment_rule_names,
+    register_assignment_rule,
 )
 
 
@@ -69,7 +69,7 @@ def test_greedy_conflict_rule_of_the_paper():
     # goal 0 goes to its next closest robot, robot 2 (1.5 < 2.0)
     d = np.array([[1.0, 0.5], [2.0, 3.0], [1.5, 4.0]])
     np.testing.assert_array_equal(greedy_match(d), [2, 0])
-    np.testing.assert_array_equal(make_policy("greedy").assign(problem(d)), [2, 0])
+    np.testing.assert_array_equal(make_assignment_rule("greedy").assign(problem(d)), [2, 0])
 
 
 @settings(max_examples=60)
@@ -95,7 +95,7 @@ def test_greedy_is_not_optimal_but_hungarian_is():
 def test_hungarian_is_optimal_against_brute_force(cost, real):
     if real:
         cost = cost + np.random.default_rng(int(cost.sum())).uniform(0, 0.5, cost.shape)
-    rows = make_policy("hungarian").assign(problem(cost))
+    rows = make_assignment_rule("hungarian").assign(problem(cost))
     assert len(set(rows.tolist())) == cost.shape[1]
     assert cost[rows, np.arange(cost.shape[1])].sum() == pytest.approx(brute_min_total(cost))
 
@@ -108,19 +108,19 @@ def test_energy_policy_hand_values():
     d = [[1.0, 3.0], [2.0, 2.5], [4.0, 4.0]]
     e = np.array([5.0, 1.0, 1.0])
     p = problem(d, energy=e)
-    np.testing.assert_allclose(EnergyPolicy(weight=0.5).cost(p), [[3.0, 5.0], [2.0, 2.5],
+    np.testing.assert_allclose(EnergyRule(weight=0.5).cost(p), [[3.0, 5.0], [2.0, 2.5],
                                                                    [4.0, 4.0]])
     # totals: (0->0, 1->1) 3 + 2.5 = 5.5; (1->0, 2->1) 2 + 4 = 6; (1->0, 0->1) 2 + 5 = 7
-    np.testing.assert_array_equal(EnergyPolicy(weight=0.5).assign(p), [0, 1])
+    np.testing.assert_array_equal(EnergyRule(weight=0.5).assign(p), [0, 1])
     # heavier charge: robot 0 costs 1 + 8 = 9; (1->0, 2->1) 2 + 4 = 6 wins
-    np.testing.assert_array_equal(EnergyPolicy(weight=2.0).assign(p), [1, 2])
+    np.testing.assert_array_equal(EnergyRule(weight=2.0).assign(p), [1, 2])
 
 
 def test_energy_policy_without_weight_is_hungarian():
     rng = np.random.default_rng(0)
     d = rng.uniform(0, 5, (7, 4))
     p = problem(d, energy=rng.uniform(0, 10, 7))
-    np.testing.assert_array_equal(EnergyPolicy(weight=0.0).assign(p), optimal_match(d))
+    np.testing.assert_array_equal(EnergyRule(weight=0.0).assign(p), optimal_match(d))
 
 
 # ------------------------------------------------------------ hysteresis
@@ -135,7 +135,7 @@ def test_apply_hysteresis_hand_value():
 
 @pytest.mark.parametrize("name", ["greedy", "hungarian", "energy"])
 def test_incumbent_keeps_goal_within_margin(name):
-    policy = make_policy(name)
+    policy = make_assignment_rule(name)
     # incumbent robot 1 at 1.1 m, challenger robot 0 at 1.0 m: 0.8 * 1.1 = 0.88 < 1.0
     keep = problem([[1.0], [1.1]], incumbent=np.array([1]), hysteresis=0.2)
     np.testing.assert_array_equal(policy.assign(keep), [1])
@@ -149,10 +149,10 @@ def test_incumbent_keeps_goal_within_margin(name):
 # ------------------------------------------------------------ conformance
 
 
-def check_policy(policy: AssignmentPolicy, rng: np.random.Generator) -> None:
+def check_policy(policy: AssignmentRule, rng: np.random.Generator) -> None:
     """Every registered policy must pass this (in the manner of Gymnasium's env_checker)."""
-    assert policy.name in policy_names()
-    assert make_policy(policy.name).name == policy.name
+    assert policy.name in assignment_rule_names()
+    assert make_assignment_rule(policy.name).name == policy.name
     # no goals: nothing to do
     assert policy.assign(problem(np.zeros((3, 0)))).shape == (0,)
     for n, g in [(1, 1), (4, 4), (9, 3), (30, 12)]:
@@ -176,13 +176,13 @@ def check_policy(policy: AssignmentPolicy, rng: np.random.Generator) -> None:
     np.testing.assert_array_equal(policy.assign(problem(d)), [1])
 
 
-@pytest.mark.parametrize("name", policy_names())
+@pytest.mark.parametrize("name", assignment_rule_names())
 def test_policy_conformance(name):
-    check_policy(make_policy(name), np.random.default_rng(42))
+    check_policy(make_assignment_rule(name), np.random.default_rng(42))
 
 
 def test_registry_lists_the_three_policies():
-    assert policy_names() == ("energy", "greedy", "hungarian")
+    assert assignment_rule_names() == ("energy", "greedy", "hungarian")
 
 
 # ------------------------------------------------------------ errors
@@ -191,32 +191,32 @@ def test_registry_lists_the_three_policies():
 def test_unknown_policy_lists_valid_names():
     with pytest.raises(PlanningError, match=r"unknown assignment policy 'closest'; "
                                             r"valid: energy, greedy, hungarian"):
-        make_policy("closest")
+        make_assignment_rule("closest")
     with pytest.raises(PlanningError, match=r"did you mean 'hungarian'\?"):
-        make_policy("hungarain")
+        make_assignment_rule("hungarain")
 
 
 def test_unknown_policy_option():
     with pytest.raises(PlanningError, match=r"assignment policy 'energy': .*'w'"):
-        make_policy("energy", w=1.0)
+        make_assignment_rule("energy", w=1.0)
 
 
 @pytest.mark.parametrize("weight", [-1.0, float("nan"), "1"])
 def test_energy_weight_validation(weight):
-    with pytest.raises(PlanningError, match=r"EnergyPolicy.weight must be >= 0, got"):
-        EnergyPolicy(weight=weight)
+    with pytest.raises(PlanningError, match=r"EnergyRule.weight must be >= 0, got"):
+        EnergyRule(weight=weight)
 
 
 def test_register_rejects_duplicate_names():
     @dataclass(frozen=True)
-    class Copy(AssignmentPolicy):
+    class Copy(AssignmentRule):
         name = "greedy"
 
         def match(self, cost):
             return greedy_match(cost)
 
     with pytest.raises(ValueError, match=r"policy name 'greedy' is empty or already registered"):
-        register_policy(Copy)
+        register_assignment_rule(Copy)
 
 
 @pytest.mark.parametrize(

@@ -11,7 +11,7 @@ from frontview.scheduling.assignment import (
     AssignmentProblem,
     assign_nearby,
     distance_matrix,
-    make_policy,
+    make_assignment_rule,
     nearby,
 )
 
@@ -20,7 +20,7 @@ def full_answer(policy, robots, goals, energy, incumbent, hysteresis=0.2, distan
     problem = AssignmentProblem(distances=distance_matrix(robots, goals), energy_used=energy,
                                 incumbent=incumbent, hysteresis=hysteresis,
                                 hysteresis_distance=distance)
-    return make_policy(policy).assign(problem)
+    return make_assignment_rule(policy).assign(problem)
 
 
 @pytest.fixture
@@ -56,7 +56,7 @@ def test_same_answer_as_the_full_problem(seed, n, g, policy, hysteresis):
     held = rng.choice(n, size=g // 2, replace=False)
     incumbent[: g // 2] = held  # some goals keep a (possibly far) previous robot
     energy = np.zeros(n)
-    fast = assign_nearby(make_policy(policy), robots, goals, energy, incumbent,
+    fast = assign_nearby(make_assignment_rule(policy), robots, goals, energy, incumbent,
                          hysteresis=hysteresis, hysteresis_distance=0.5)
     ref = full_answer(policy, robots, goals, energy, incumbent, hysteresis, 0.5)
     if policy == "greedy":
@@ -76,7 +76,7 @@ def test_reduced_problem_is_used_and_proved(proofs, policy):
     xs, ys = np.meshgrid(np.arange(50.0), np.arange(40.0))
     robots = np.column_stack([xs.ravel(), ys.ravel()])
     goals = np.random.default_rng(0).uniform(5, 35, (10, 2))
-    fast = assign_nearby(make_policy(policy), robots, goals, np.zeros(2000), np.full(10, -1),
+    fast = assign_nearby(make_assignment_rule(policy), robots, goals, np.zeros(2000), np.full(10, -1),
                          hysteresis=0.2, hysteresis_distance=0.0)
     assert proofs and all(ok for _, ok in proofs)
     np.testing.assert_array_equal(
@@ -90,7 +90,7 @@ def test_failed_proof_falls_back_to_the_full_problem(proofs, policy):
     rng = np.random.default_rng(1)
     robots = rng.uniform(0, 40, (600, 2))
     goals = 20.0 + rng.uniform(0, 2.5, (12, 2))
-    fast = assign_nearby(make_policy(policy), robots, goals, np.zeros(600), np.full(12, -1),
+    fast = assign_nearby(make_assignment_rule(policy), robots, goals, np.zeros(600), np.full(12, -1),
                          hysteresis=0.2, hysteresis_distance=0.0)
     assert proofs and not proofs[-1][1]  # the proof failed ...
     np.testing.assert_array_equal(  # ... and the full problem answered
@@ -114,7 +114,7 @@ def test_energy_policy_always_solves_the_full_problem(proofs):
     rng = np.random.default_rng(2)
     robots, goals = rng.uniform(0, 40, (900, 2)), rng.uniform(0, 40, (5, 2))
     energy = rng.uniform(0, 3, 900)
-    fast = assign_nearby(make_policy("energy"), robots, goals, energy, np.full(5, -1),
+    fast = assign_nearby(make_assignment_rule("energy"), robots, goals, energy, np.full(5, -1),
                          hysteresis=0.2, hysteresis_distance=0.0)
     assert not proofs  # reduction = None: no reduced problem was tried
     np.testing.assert_array_equal(fast, full_answer("energy", robots, goals, energy,

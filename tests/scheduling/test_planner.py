@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from frontview import InputShapeError, NonFiniteError, PlanningError, ViewSpec
 from frontview.evaluation import evaluate_combined
 from frontview.placement import optimal_position
-from frontview.scheduling import EnergyPolicy, Plan, Planner, policy_names
+from frontview.scheduling import EnergyRule, Plan, Planner, assignment_rule_names
 
 SPEC = ViewSpec(2.0, 0.4)
 UP = math.pi / 2
@@ -137,7 +137,7 @@ def test_incumbent_keeps_its_group_within_the_margin():
     np.testing.assert_array_equal(sticky.plan(robots, target, previous=first).assignment, [0])
 
 
-@pytest.mark.parametrize("name", policy_names())
+@pytest.mark.parametrize("name", assignment_rule_names())
 def test_hysteresis_stops_chatter(name):
     # two robots 1 m either side of the goal; the target estimate jitters by +-5 cm
     # along the line between them, so without hysteresis the nearer robot alternates
@@ -185,7 +185,7 @@ def test_energy_policy_spreads_the_work():
         return energy
 
     greedy = run(Planner(SPEC, assignment="greedy"))
-    spread = run(Planner(SPEC, assignment=EnergyPolicy(weight=1.0)))
+    spread = run(Planner(SPEC, assignment=EnergyRule(weight=1.0)))
     assert np.count_nonzero(greedy) == 1  # robot 0, the nearest, does everything:
     assert greedy[0] == pytest.approx(3.0 + 40.0)  # 3 m once, then 40 observations
     assert np.count_nonzero(spread) == 4
@@ -200,7 +200,7 @@ def test_energy_policy_spreads_the_work():
     seed=st.integers(0, 2**32 - 1),
     m=st.integers(0, 12),
     k=st.integers(0, 10),
-    policy=st.sampled_from(policy_names()),
+    policy=st.sampled_from(assignment_rule_names()),
 )
 def test_plan_invariants(seed, m, k, policy):
     rng = np.random.default_rng(seed)
@@ -235,7 +235,7 @@ def test_same_input_same_plan():
     rng = np.random.default_rng(3)
     robots = rng.uniform(0, 20, (30, 2))
     targets = np.column_stack([rng.uniform(0, 20, (25, 2)), rng.normal(UP, 0.4, 25)])
-    for name in policy_names():
+    for name in assignment_rule_names():
         a = Planner(SPEC, assignment=name).plan(robots, targets)
         b = Planner(SPEC, assignment=name).plan(robots, targets)
         assert a.groups == b.groups
@@ -270,7 +270,7 @@ def test_hungarian_never_travels_more_than_greedy():
         ({"assignment": "nearest"},
          r"Planner.assignment: unknown assignment policy 'nearest'; "
          r"valid: energy, greedy, hungarian"),
-        ({"assignment": 3}, r"Planner.assignment must be a policy name or an AssignmentPolicy"),
+        ({"assignment": 3}, r"Planner.assignment must be a policy name or an AssignmentRule"),
         ({"grouping": "fast"}, r"Planner.grouping must be one of auto, exact, greedy"),
         ({"exact_limit": 20}, r"Planner.exact_limit must be an int in \[1, 12\], got 20"),
     ],

@@ -8,10 +8,14 @@ import numpy as np
 import pytest
 
 from frontview import ViewSpec, evaluate, evaluate_combined, optimal_position
+from frontview.bodies import PanCamera
+from frontview.config import SimConfig
 from frontview.controllers import PointController, TrackingController
 from frontview.dynamics import Battery, UnicycleLimits
+from frontview.metrics import with_reference
+from frontview.perception import PerfectTargets
 from frontview.scheduling import Planner
-from frontview.sim import GroundTruth, SimConfig, Simulator
+from frontview.sim import Simulation
 from frontview.targets import ConstantVelocity, RandomWalk
 
 SPEC = ViewSpec(0.6, 0.12)
@@ -59,11 +63,11 @@ def walker(y=0.0, speed=0.1):
     return ConstantVelocity(start=(0.0, y), velocity=(speed, 0.0))
 
 
-def make(planner=None, *, robots=((0.6, 0.0, 0.0),), targets=None, **cfg):
+def make(policy=None, *, robots=((0.6, 0.0, 0.0),), targets=None, **cfg):
     config = {"duration": 4.0, "dt": 0.02, "plan_dt": 0.5, **cfg}
-    return Simulator(
+    return Simulation(
         spec=SPEC,
-        planner=Scripted() if planner is None else planner,
+        policy=Scripted() if policy is None else policy,
         controller=TrackingController(),
         robots=np.array(robots, float),
         targets=[walker()] if targets is None else targets,
@@ -78,9 +82,9 @@ def test_same_seed_same_trace_and_seed_matters():
     ]
 
     def run(seed):
-        sim = Simulator(
+        sim = Simulation(
             spec=SPEC,
-            planner=Planner(SPEC),
+            policy=Planner(SPEC),
             controller=TrackingController(),
             robots=[[0, 1, 0], [1, 0, 1], [-1, 0, 2]],
             targets=targets,
@@ -103,7 +107,7 @@ def test_trace_shapes_and_recording_every_n_steps():
     assert trace.targets.shape == (21, 1, 3)
     assert trace.observer.dtype.kind == "i"
     assert trace.plan_times == pytest.approx(np.arange(9) * 0.5)
-    assert trace.meta["plan_dt"] == 0.5 and trace.meta["spec"]["d_opt"] == 0.6
+    assert trace.meta["plan_dt"] == 0.5 and trace.spec.d_opt == 0.6
 
 
 def test_evaluations_match_an_independent_computation():
@@ -112,7 +116,7 @@ def test_evaluations_match_an_independent_computation():
         targets=[walker(), walker(0.3, 0.05)],
         duration=2.0,
     )
-    trace = sim.run(seed=0)
+    trace = with_reference(sim.run(seed=0))
     for j in range(0, len(trace), 17):
         for m in range(2):
             cam = trace.robots[j, m, :2]
@@ -155,9 +159,9 @@ def test_released_robots_brake_and_stop():
 def test_empty_battery_stops_the_robot_and_makes_it_unavailable():
     # idle draw only 1 W against 1 J: empty at t = 1 s whatever the motion adds
     planner = Scripted()
-    sim = Simulator(
+    sim = Simulation(
         spec=SPEC,
-        planner=planner,
+        policy=planner,
         controller=TrackingController(),
         robots=[[-0.3, 0.0, 0.0]],
         targets=[walker()],
@@ -197,9 +201,9 @@ def test_goals_extrapolate_with_their_targets_velocity():
 
 def test_tracking_law_beats_position_control_on_a_moving_target():
     def final_eval(controller, motion):
-        sim = Simulator(
+        sim = Simulation(
             spec=SPEC,
-            planner=Scripted(),
+            policy=Scripted(),
             controller=controller,
             robots=[[0.6, 0.0, 0.0]],
             targets=[walker()],
@@ -227,15 +231,15 @@ def test_pan_points_at_the_observed_targets():
 def test_fov_zeroes_a_target_the_camera_does_not_face():
     # camera pans slowly (0.1 rad/s) from facing away (+x) towards the target behind it
     spec = ViewSpec(0.6, 0.12, fov=math.radians(60))
-    sim = Simulator(
+    sim = Simulation(
         spec=spec,
-        planner=Scripted(),
+        policy=Scripted(),
         controller=TrackingController(),
         robots=[[0.6, 0.0, 0.0]],
         pans=[0.0],
         targets=[ConstantVelocity(start=(0, 0), facing=0.0)],
         config=SimConfig(duration=2.0, dt=0.02, plan_dt=0.5),
-        limits=UnicycleLimits(max_pan_rate=0.1),
+        camera=PanCamera(max_pan_rate=0.1),
     )
     trace = sim.run(seed=0)
     # the robot sits on its goal (E = 1 with the camera aimed) but looks the wrong way
@@ -244,15 +248,15 @@ def test_fov_zeroes_a_target_the_camera_does_not_face():
 
 
 def test_estimator_hook_is_used():
-    class Shifted(GroundTruth):
+    class Shifted(PerfectTargets):
         def estimate(self, t, true_targets, rng):
             out = super().estimate(t, true_targets, rng)
             out[:, 1] += 1.0
             return out
 
-    sim = Simulator(
+    sim = Simulation(
         spec=SPEC,
-        planner=Scripted(),
+        policy=Scripted(),
         controller=TrackingController(),
         robots=[[0.6, 0.0, 0.0]],
         targets=[walker()],
@@ -306,7 +310,7 @@ def test_config_validation(kwargs, match):
 def test_simulator_validation():
     base = {
         "spec": SPEC,
-        "planner": Scripted(),
+        "policy": Scripted(),
         "controller": TrackingController(),
         "robots": [[0, 0, 0]],
         "targets": [walker()],
@@ -329,4 +333,4 @@ def test_simulator_validation():
     ]
     for change, error, match in cases:
         with pytest.raises(error, match=match):
-            Simulator(**{**base, **change})
+            Simulation(**{**base, **change})

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 
@@ -14,7 +16,10 @@ def test_save_load_round_trip(tmp_path):
     trace.save(tmp_path / "t.npz")
     back = Trace.load(tmp_path / "t.npz")
     assert back.equals(trace)
-    assert back.meta == {"name": "example", "threshold": 0.5}
+    # the threshold is a typed field now; the file's meta_json still carries it
+    assert back.meta == {"name": "example"} and back.threshold == 0.5
+    with np.load(tmp_path / "t.npz") as data:
+        assert json.loads(str(data["meta_json"]))["threshold"] == 0.5
     assert back.observer.dtype == trace.observer.dtype
 
 
@@ -56,6 +61,7 @@ def test_equals_detects_differences_and_repr():
     arrays["camera_eval"] = arrays["camera_eval"] * 0.5
     assert not a.equals(Trace(**arrays, meta=a.meta))
     assert not a.equals(Trace(**a.arrays(), meta={"name": "other"}))
+    assert a.same_arrays(Trace(**a.arrays(), meta={"name": "other"}))
     assert repr(a) == "Trace(name='example', samples=2, t=0..0.1 s, robots=1, targets=1)"
     assert set(a.arrays()) == set(TRACE_ARRAYS)
     assert (a.n_robots, a.n_targets, len(a), a.threshold) == (1, 1, 2, 0.5)

@@ -9,14 +9,15 @@ import numpy as np
 import pytest
 
 from frontview import ViewSpec
+from frontview.bodies import PanCamera
+from frontview.config import IdlePolicy, SimConfig
 from frontview.controllers import TrackingController
 from frontview.dynamics import Battery, UnicycleLimits
 from frontview.metrics import compute_metrics
 from frontview.scheduling import Planner
-from frontview.sim import SimConfig, Simulator, Trace
-from frontview.sim.visitors import ArrivalProcess, Traffic, Visitor, visitor_paths
-from frontview.sim.world_mode import IdlePolicy
+from frontview.sim import Simulation, Trace
 from frontview.targets import ConstantVelocity
+from frontview.targets.visitors import ArrivalProcess, Traffic, Visitor, visitor_paths
 from frontview.world import (
     NavigationParams,
     OccupancyMap,
@@ -60,12 +61,14 @@ def world_planner(world=ROOM, clearance=CLEAR, **kw):
 
 
 def sim_in(world=ROOM, *, robots, planner=None, targets=(), traffic=None, idle=None,
-           duration=6.0, spec=SPEC, limits=LIMITS, **kw):
-    return Simulator(
-        spec=spec, planner=planner or world_planner(world), controller=TrackingController(),
+           duration=6.0, spec=SPEC, limits=LIMITS, bodies="disc", **kw):
+    # disc bodies: the holonomic world kinematics these numbers were pinned with
+    return Simulation(
+        spec=spec, policy=planner or world_planner(world), controller=TrackingController(),
         robots=robots, targets=targets, config=SimConfig(duration=duration, dt=0.05,
                                                          plan_dt=0.5),
-        limits=limits, world=world, navigation=NAV, traffic=traffic, idle=idle, **kw,
+        limits=limits, world=world, navigation=NAV, traffic=traffic, idle=idle,
+        bodies=bodies, **kw,
     )
 
 
@@ -94,7 +97,7 @@ def test_a_world_run_is_deterministic_for_a_seed(busy_run):
     assert again.equals(busy_run)
     other = sim_in(robots=ROBOTS, traffic=TRAFFIC).run(seed=4)
     assert not other.equals(busy_run)
-    assert busy_run.meta["world"] == ROOM.to_mapping()
+    assert busy_run.world.to_mapping() == ROOM.to_mapping()
     assert busy_run.meta["navigation"]["radius"] == 0.15
 
 
@@ -165,9 +168,10 @@ def test_the_field_of_view_at_the_actual_pan_angle_counts():
     # 1 rad/s towards it (pi to go), so the target enters the image once |pan - pi| <= 30 deg
     spec = ViewSpec(1.0, 0.2, fov=math.radians(60))
     still = ConstantVelocity(start=(2.0, 2.0), velocity=(0.0, 0.0), facing=0.0)
-    slow = UnicycleLimits(max_speed=0.6, max_pan_rate=1.0)
+    slow = PanCamera(max_pan_rate=1.0)
     tr = sim_in(ROOM, robots=[[3.0, 2.0, 0.0]], planner=Fixed([[3.0, 2.0]], [0]),
-                targets=[still], spec=spec, limits=slow, duration=4.0).run(seed=0)
+                targets=[still], spec=spec, limits=UnicycleLimits(max_speed=0.6),
+                camera=slow, duration=4.0).run(seed=0)
     in_view = tr.t >= math.pi - math.radians(30) - 0.05 + 1e-9  # pan recorded before the step
     assert np.all(tr.target_eval[~in_view, 0] == 0.0)
     np.testing.assert_allclose(tr.target_eval[in_view, 0], 1.0)
@@ -286,10 +290,10 @@ def test_world_errors(kwargs, error, match):
 
 def test_world_options_need_a_world():
     with pytest.raises(ValueError, match="navigation needs a world"):
-        Simulator(spec=SPEC, planner=Planner(SPEC), controller=TrackingController(),
-                  robots=[[0, 0, 0]],
-                  targets=[ConstantVelocity(start=(0, 0), velocity=(0, 0), facing=0)],
-                  config=SimConfig(duration=1.0), navigation=NAV)
+        Simulation(spec=SPEC, policy=Planner(SPEC), controller=TrackingController(),
+                   robots=[[0, 0, 0]],
+                   targets=[ConstantVelocity(start=(0, 0), velocity=(0, 0), facing=0)],
+                   config=SimConfig(duration=1.0), navigation=NAV)
 
 
 def test_an_idle_policy_must_be_known():

@@ -20,6 +20,8 @@ from __future__ import annotations
 import importlib
 from collections.abc import Callable
 
+from ..errors import ParameterError
+
 __all__ = ["SUITES", "load"]
 
 #: suite name -> module under frontview.bench
@@ -37,7 +39,7 @@ SUITES: dict[str, str] = {
 def load(name: str) -> Callable[..., list[dict]]:
     """The ``run`` function of the benchmark suite ``name``."""
     if name not in SUITES:
-        raise ValueError(f"unknown benchmark suite {name!r}; choose from {sorted(SUITES)}")
+        raise ParameterError(f"unknown benchmark suite {name!r}; choose from {sorted(SUITES)}")
     module = importlib.import_module(f".{SUITES[name]}", __name__)
     run: Callable[..., list[dict]] = module.run
     return run

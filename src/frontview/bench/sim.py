@@ -35,10 +35,11 @@ from typing import Any
 
 import numpy as np
 
+from ..config import SimConfig
 from ..controllers import TrackingController
 from ..evaluation import ViewSpec
 from ..scheduling import Planner
-from ..sim import SimConfig, Simulator
+from ..sim import Simulation
 from ..targets import RandomWalk
 from ._timing import growth_exponent
 
@@ -48,7 +49,7 @@ TARGET_ROBOT_STEPS_PER_S = 1e6
 """Issue 7: at least 10^6 robot-steps per second for M = 1000 without obstacles."""
 
 
-def build(m: int, *, duration: float, seed: int = 0, record_every: int = 1) -> Simulator:
+def build(m: int, *, duration: float, seed: int = 0, record_every: int = 1) -> Simulation:
     """A simulator of ``m`` robots and ``max(2, m // 20)`` random-walk targets."""
     rng = np.random.default_rng(seed)
     k = max(2, m // 20)
@@ -61,8 +62,8 @@ def build(m: int, *, duration: float, seed: int = 0, record_every: int = 1) -> S
         for _ in range(k)
     ]
     spec = ViewSpec(0.6, 0.12)
-    return Simulator(
-        spec=spec, planner=Planner(spec), controller=TrackingController(), robots=robots,
+    return Simulation(
+        spec=spec, policy=Planner(spec), controller=TrackingController(), robots=robots,
         targets=targets,
         config=SimConfig(duration=duration, dt=0.01, plan_dt=1.0, goal_motion="extrapolate",
                          record_every=record_every),

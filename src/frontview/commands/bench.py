@@ -7,6 +7,7 @@ import json
 import sys
 
 from ..bench import SUITES, load
+from ..errors import ParameterError
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -112,7 +113,9 @@ def run(args: argparse.Namespace) -> int:
     names = args.suites or list(SUITES)
     for name in names:
         if name not in SUITES:
-            raise ValueError(f"unknown benchmark suite {name!r}; choose from {', '.join(SUITES)}")
+            raise ParameterError(
+                f"unknown benchmark suite {name!r}; choose from {', '.join(SUITES)}"
+            )
     rows: list[dict] = []
     for name in names:
         suite_rows = load(name)(quick=args.quick)

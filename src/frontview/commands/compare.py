@@ -7,25 +7,35 @@ first battery depletion; each ``mean [low, high]`` over the seeds) and writes
 into ``--out`` (default ``out/compare-<scenario name>/``): ``compare.csv`` (one
 row per policy),
 ``compare.md``, ``runs.csv`` (one row per run; also ``runs.parquet`` when
-pyarrow is importable), ``compare.png`` (bars with intervals) and
-``tradeoff.png`` (evaluation against lifetime). Outputs are staged and moved
-in atomically.
+pyarrow is importable), ``compare.png`` (bars with intervals; a metric with
+no value in any run, such as the first depletion when no battery ran out, is
+left out) and ``tradeoff.png`` (evaluation against lifetime), or ``.pdf`` /
+``.svg`` with ``--figure-format``. Outputs are staged and moved in
+atomically; ``--out``'s parent folder must exist. When every seed of a policy
+gives the same run (a scenario without randomness), a warning says so on
+stderr and in ``compare.md``: its intervals have zero width.
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
+import warnings
 from pathlib import Path
 from typing import Any
 
 import yaml
 
 from .._io import write_text
-from ..experiments.compare import TABLE_METRICS, compare_policies, scenario_document
+from ..errors import ParameterError
+from ..experiments.compare import compare_policies, scenario_document
 from ..experiments.stats import CI_METHODS
+from ..experiments.sweep import IdenticalRunsWarning
 from ..experiments.tables import has_parquet, write_table
 from ..metrics import LIFETIME_LEVEL, LIFETIME_WINDOW
+from ..plotting.output import FIGURE_FORMATS
 from ..policies.registry import policy_names
+from ._common import check_out_folder, float_type, int_type
 from .sweep import add_executor_options, open_executor, progress_for, staged_outputs
 
 __all__ = ["add_parser", "parse_options", "run"]
@@ -41,18 +51,18 @@ def parse_options(items: list[str] | None) -> dict[str, dict[str, Any]]:
     >>> parse_options(["weight=0.2"])
     Traceback (most recent call last):
     ...
-    ValueError: --set expects POLICY.OPTION=VALUE, got 'weight=0.2'
+    frontview.errors.ParameterError: --set expects POLICY.OPTION=VALUE, got 'weight=0.2'
     """
     out: dict[str, dict[str, Any]] = {}
     for item in items or []:
         key, sep, text = item.partition("=")
         policy, dot, option = key.partition(".")
         if not (sep and dot and policy and option):
-            raise ValueError(f"--set expects POLICY.OPTION=VALUE, got {item!r}")
+            raise ParameterError(f"--set expects POLICY.OPTION=VALUE, got {item!r}")
         try:
             value = yaml.safe_load(text)
         except yaml.YAMLError:
-            raise ValueError(f"--set {item!r}: the value is not valid YAML") from None
+            raise ParameterError(f"--set {item!r}: the value is not valid YAML") from None
         out.setdefault(policy, {})[option] = value
     return out
 
@@ -76,23 +86,27 @@ def add_parser(subparsers: Any) -> None:
                         help="built-in scenario name (see `frontview scenarios`) or YAML path")
     parser.add_argument("--policies", required=True, metavar="A,B,C",
                         help=f"comma-separated policy names ({', '.join(policy_names())})")
-    parser.add_argument("--seeds", type=int, default=10, metavar="N",
+    parser.add_argument("--seeds", type=int_type(minimum=1), default=10, metavar="N",
                         help="seeds per policy (default 10)")
-    parser.add_argument("--seed-start", type=int, default=0, metavar="S",
+    parser.add_argument("--seed-start", type=int_type(minimum=0), default=0, metavar="S",
                         help="first seed (default 0)")
     parser.add_argument("--set", action="append", default=None, metavar="POLICY.OPTION=VALUE",
                         dest="options", help="a policy option, e.g. energy.weight=0.2 "
                                              "(repeatable)")
     parser.add_argument("--out", type=Path, default=None,
                         help="output folder (default: out/compare-<scenario name>/)")
-    parser.add_argument("--confidence", type=float, default=0.95,
+    parser.add_argument("--confidence", default=0.95,
+                        type=float_type(low=0, high=1, low_open=True, high_open=True),
                         help="confidence level of the intervals (default 0.95)")
     parser.add_argument("--ci", choices=CI_METHODS, default="t",
                         help="interval method: t (Student, default) or bootstrap (percentile)")
-    parser.add_argument("--lifetime-level", type=float, default=LIFETIME_LEVEL,
+    parser.add_argument("--lifetime-level", type=float_type(low=0, high=1, low_open=True),
+                        default=LIFETIME_LEVEL,
                         help=f"coverage level of the team lifetime (default {LIFETIME_LEVEL})")
-    parser.add_argument("--lifetime-window", type=float, default=LIFETIME_WINDOW,
+    parser.add_argument("--lifetime-window", type=float_type(low=0), default=LIFETIME_WINDOW,
                         help=f"window of the team lifetime, s (default {LIFETIME_WINDOW:g})")
+    parser.add_argument("--figure-format", choices=FIGURE_FORMATS, default="png",
+                        help="format of compare.* and tradeoff.* (default png)")
     add_executor_options(parser)
     parser.set_defaults(func=run)
 
@@ -101,41 +115,43 @@ def run(args: argparse.Namespace) -> int:
     """Entry point of ``frontview compare``."""
     from matplotlib.figure import Figure
 
-    from ..experiments.plots import plot_comparison, plot_tradeoff
+    from ..experiments.plots import plot_comparison, plot_tradeoff, plotted_metrics
+    from ..plotting.output import save_figure
 
     policies = [p.strip() for p in args.policies.split(",") if p.strip()]
-    if args.seeds < 1 or args.seed_start < 0:
-        raise ValueError(f"--seeds must be >= 1 and --seed-start >= 0, got {args.seeds} and "
-                         f"{args.seed_start}")
-    if not 0.0 < args.confidence < 1.0:
-        raise ValueError(f"--confidence must be in (0, 1), got {args.confidence}")
-    if args.jobs is not None and args.jobs < 1:
-        raise ValueError(f"--jobs must be >= 1, got {args.jobs}")
     options = parse_options(args.options)
     doc, _ = scenario_document(args.scenario)
     name = str(doc.get("name", args.scenario))
     out = args.out if args.out is not None else Path("out") / f"compare-{name}"
+    check_out_folder(out, given=args.out is not None)  # before the runs, not after
     seeds = range(args.seed_start, args.seed_start + args.seeds)
-    with open_executor(args.jobs, args.dask, timeout=args.dask_timeout) as executor:
+    with open_executor(args.jobs, args.dask, timeout=args.dask_timeout) as executor, \
+            warnings.catch_warnings():
+        warnings.simplefilter("ignore", IdenticalRunsWarning)  # printed below, once
         cmp = compare_policies(
             args.scenario, policies, seeds=seeds, options=options, executor=executor,
             max_workers=args.jobs, progress=progress_for(args.progress, f"compare {name}"),
             confidence=args.confidence, method=args.ci, lifetime_level=args.lifetime_level,
             lifetime_window=args.lifetime_window,
         )
-    with staged_outputs(out) as staging:
+    same = cmp.identical_note()
+    if same is not None:
+        print(f"frontview compare: warning: {same}", file=sys.stderr)
+    ext = args.figure_format
+    with staged_outputs(out, given=args.out is not None) as staging:
         cmp.write_csv(staging / "compare.csv")
         write_text(staging / "compare.md", cmp.to_markdown())
         result = cmp.result
         write_table(result.rows, result.columns, staging / "runs.csv")
         if has_parquet():
             write_table(result.rows, result.columns, staging / "runs.parquet")
-        fig = Figure(figsize=(19, 4.2))
-        plot_comparison(cmp, axes=list(fig.subplots(1, len(TABLE_METRICS))))
-        fig.savefig(staging / "compare.png", dpi=110, bbox_inches="tight")
-        fig = Figure(figsize=(6.5, 4.5))
+        shown = plotted_metrics(cmp)  # no empty panel (first depletion when none ran out)
+        fig = Figure(figsize=(3.2 * len(shown), 4.6), layout="constrained")
+        plot_comparison(cmp, axes=list(fig.subplots(1, len(shown), squeeze=False)[0]))
+        save_figure(fig, staging / f"compare.{ext}", dpi=110)
+        fig = Figure(figsize=(7.5, 4.5))
         plot_tradeoff(cmp, ax=fig.add_subplot())
-        fig.savefig(staging / "tradeoff.png", dpi=110, bbox_inches="tight")
+        save_figure(fig, staging / f"tradeoff.{ext}", dpi=110)
         names = sorted(p.name for p in staging.iterdir())
     print(cmp.to_text())
     print()

@@ -10,6 +10,8 @@ import numpy as np
 
 from ..evaluation import ViewSpec
 from ..placement import optimal_position
+from ..plotting.output import FIGURE_FORMATS
+from ._common import check_out_folder, int_type
 
 # Fig. 2: d_opt = 2, sigma = 0.4, one target at the origin facing +y (paper, Fig. 2 caption).
 FIG2_TARGETS = np.array([[0.0, 0.0, math.pi / 2]])
@@ -24,20 +26,23 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "demo",
         help="reproduce the paper's figures into --out",
         description=(
-            "Write fig2.png and fig3.png (evaluation heat maps of Figs. 2-3) and, "
-            "where the simulator is available, run the built-in paper scenarios into "
-            "OUT/<scenario>/."
+            "Write fig2.png and fig3.png (evaluation heat maps of Figs. 2-3; .pdf or .svg "
+            "with --figure-format) and run the built-in paper scenarios into "
+            "OUT/<scenario>/. OUT is created if missing, but its parent folder must exist."
         ),
     )
-    p.add_argument("--out", default="out", help="output folder (default: out)")
-    p.add_argument("--seed", type=int, default=0, help="seed for the scenario runs")
+    p.add_argument("--out", default=None, help="output folder (default: out)")
+    p.add_argument("--seed", type=int_type(minimum=0), default=0,
+                   help="seed for the scenario runs (default 0)")
+    p.add_argument("--figure-format", choices=FIGURE_FORMATS, default="png",
+                   help="format of fig2 and fig3 (default png)")
     p.add_argument("--figures-only", action="store_true",
                    help="only the Fig. 2-3 heat maps, no scenario runs")
     p.set_defaults(func=run)
 
 
-def write_figures(out: Path) -> list[Path]:
-    """Write the Fig. 2 and Fig. 3 heat maps into ``out``; returns the paths."""
+def write_figures(out: Path, *, fmt: str = "png") -> list[Path]:
+    """Write the Fig. 2 and Fig. 3 heat maps into ``out`` as ``fmt``; returns the paths."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -48,8 +53,8 @@ def write_figures(out: Path) -> list[Path]:
 
     written = []
     for name, targets, title in (
-        ("fig2.png", FIG2_TARGETS, "Fig. 2: one target, optimum at (0, 2)"),
-        ("fig3.png", FIG3_TARGETS, "Fig. 3: one camera, two targets (about 87%)"),
+        (f"fig2.{fmt}", FIG2_TARGETS, "Fig. 2: one target, optimum at (0, 2)"),
+        (f"fig3.{fmt}", FIG3_TARGETS, "Fig. 3: one camera, two targets (about 87%)"),
     ):
         placement = optimal_position(targets, PAPER_SPEC)
         art = plot_field(targets, PAPER_SPEC, placement=placement, title=title)
@@ -66,8 +71,10 @@ PAPER_SCENARIOS = ("paper-fig4", "paper-fig6")
 
 
 def run(args: argparse.Namespace) -> int:
-    out = Path(args.out)
-    write_figures(out)
+    out = check_out_folder(Path("out" if args.out is None else args.out),
+                           given=args.out is not None)
+    out.mkdir(parents=args.out is None, exist_ok=True)
+    write_figures(out, fmt=args.figure_format)
     print(f"wrote the figures into {out}/")
     if args.figures_only:
         return 0

@@ -11,6 +11,8 @@ import argparse
 import difflib
 import json
 import math
+import os
+import re
 import sys
 from collections.abc import Mapping
 from typing import Any
@@ -18,11 +20,20 @@ from typing import Any
 import numpy as np
 
 from .._io import write_json
+from .._validate import MAX_COORDINATE, shown
 from ..errors import FrontviewError, ScenarioError
 from ..evaluation import ViewSpec
-from ..scheduling import Plan, Planner, make_policy
+from ..scheduling import Plan, Planner, make_assignment_rule
 
-__all__ = ["add_parser", "load_request", "run"]
+__all__ = ["MAX_DEPTH", "MAX_REQUEST_BYTES", "MAX_ROWS", "add_parser", "load_request", "run"]
+
+MAX_REQUEST_BYTES = 16 * 1024 * 1024
+"""Largest request accepted (16 MiB: about 300,000 robots and targets)."""
+MAX_DEPTH = 16
+"""Deepest nesting of arrays and objects in a request (a request needs 5)."""
+MAX_ROWS = 100_000
+"""Most robots, and most targets, in one request."""
+_MAX_INT_DIGITS = 18  # integers are counts and indices: beyond int64 they are mistakes
 
 TOP_KEYS = ("spec", "robots", "targets", "available", "energy_used", "previous", "options",
             "angles")
@@ -47,8 +58,10 @@ input (a JSON object; only spec, robots and targets are required):
 
 output: the plan as JSON on stdout (groups, goals, scores, unique, assignment,
 released, unobserved, robot_goals, observer, ...); with --out also written to FILE.
-Lengths are in the input's unit. Exit code 0, or 2 on bad input (the message
-names the file, the field and the value).
+Lengths are in the input's unit; coordinates within +-1e9. The request is strict
+JSON: no duplicate keys, no NaN or Infinity, at most 16 MiB, 16 levels deep and
+100,000 robots and targets. Exit code 0, or 2 on bad input (one line naming the
+file, the field and the value); no --out file is written then.
 """
 
 
@@ -72,9 +85,12 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 def run(args: argparse.Namespace) -> int:
     """Read the request, plan, print (and optionally write) the plan."""
     source = "<stdin>" if args.input == "-" else args.input
-    text = sys.stdin.read() if args.input == "-" else _read(args.input)
+    text = _read_stdin() if args.input == "-" else _read(args.input)
     planner, call = load_request(text, source=source)
-    plan = planner.plan(**call)
+    try:
+        plan = planner.plan(**call)
+    except FrontviewError as exc:
+        raise ScenarioError(f"{source}: {exc}") from None
     data = plan.to_dict()
     if args.out:
         write_json(args.out, data)
@@ -82,14 +98,143 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _decode(raw: bytes, source: str) -> str:
+    if len(raw) > MAX_REQUEST_BYTES:
+        raise ScenarioError(
+            f"{source}: the request is larger than the limit of {MAX_REQUEST_BYTES} bytes"
+        )
+    try:
+        return raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ScenarioError(
+            f"{source}: not UTF-8 text (byte 0x{raw[exc.start]:02x} at offset {exc.start})"
+        ) from None
+
+
+def _read_stdin() -> str:
+    stream = getattr(sys.stdin, "buffer", None)
+    if stream is None:  # a text stream (tests): already decoded
+        text = sys.stdin.read(MAX_REQUEST_BYTES + 1)
+        return _decode(text.encode("utf-8", "surrogateescape"), "<stdin>")
+    return _decode(stream.read(MAX_REQUEST_BYTES + 1), "<stdin>")
+
+
 def _read(path: str) -> str:
     try:
-        with open(path, encoding="utf-8") as fh:
-            return fh.read()
+        with open(path, "rb") as fh:
+            if os.fstat(fh.fileno()).st_size > MAX_REQUEST_BYTES:
+                raise ScenarioError(
+                    f"{path}: the request is larger than the limit of {MAX_REQUEST_BYTES} bytes"
+                )
+            raw = fh.read(MAX_REQUEST_BYTES + 1)
     except FileNotFoundError:
         raise ScenarioError(f"{path}: no such file") from None
+    except IsADirectoryError:
+        raise ScenarioError(f"{path}: is a folder, not a request file") from None
     except OSError as exc:
         raise ScenarioError(f"{path}: cannot read: {exc.strerror}") from None
+    return _decode(raw, path)
+
+
+class _Bad:
+    """A number JSON may spell but a request may not hold (NaN, 1e400, a 30-digit int)."""
+
+    def __init__(self, text: str, why: str) -> None:
+        self.text, self.why = text, why
+
+    def __repr__(self) -> str:
+        return self.text
+
+
+def _parse_float(text: str) -> float | _Bad:
+    value = float(text)
+    return value if math.isfinite(value) else _Bad(text, "a finite number")
+
+
+def _parse_int(text: str) -> int | _Bad:
+    digits = len(text.lstrip("-"))
+    if digits > _MAX_INT_DIGITS:
+        return _Bad(f"<an integer of {digits} digits>", f"a number of at most "
+                    f"{_MAX_INT_DIGITS} digits")
+    return int(text)
+
+
+def _parse_constant(text: str) -> _Bad:
+    return _Bad(text, "a finite number (JSON has no NaN or Infinity)")
+
+
+class _DuplicateKey(Exception):
+    def __init__(self, key: str) -> None:
+        self.key = key
+
+
+def _no_duplicates(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for key, value in pairs:
+        if key in out:
+            raise _DuplicateKey(key)
+        out[key] = value
+    return out
+
+
+_STRINGS = re.compile(rb'"(?:[^"\\]|\\.)*"')
+
+
+def _depth(text: str) -> int:
+    """Deepest nesting of ``[`` and ``{`` outside strings (checked before parsing:
+    the parser recurses once per level)."""
+    raw = np.frombuffer(_STRINGS.sub(b'""', text.encode("utf-8", "surrogateescape")),
+                        dtype=np.uint8)
+    step = np.isin(raw, (ord("["), ord("{"))).astype(np.int64)
+    step -= np.isin(raw, (ord("]"), ord("}")))
+    return int(np.cumsum(step).max(initial=0))
+
+
+def _find_bad(value: Any, path: str) -> tuple[str, _Bad] | None:
+    """The first rejected number in the parsed request, with its key path."""
+    if isinstance(value, _Bad):
+        return path, value
+    items: Any = ()
+    if isinstance(value, dict):
+        items = ((f"{path}.{k}" if path else str(k), v) for k, v in value.items())
+    elif isinstance(value, list):
+        items = ((f"{path}[{i}]", v) for i, v in enumerate(value))
+    for sub, item in items:
+        found = _find_bad(item, sub)
+        if found is not None:
+            return found
+    return None
+
+
+def parse_json(text: str, *, source: str) -> Any:
+    """Strict JSON: duplicate keys, NaN/Infinity, overflowing numbers, huge integers and
+    deep nesting are errors naming ``source`` (and the key path, where there is one)."""
+    if len(text) > MAX_REQUEST_BYTES:
+        raise ScenarioError(
+            f"{source}: the request is larger than the limit of {MAX_REQUEST_BYTES} bytes"
+        )
+    depth = _depth(text)
+    if depth > MAX_DEPTH:
+        raise ScenarioError(
+            f"{source}: arrays and objects nested {depth} deep; the limit is {MAX_DEPTH}"
+        )
+    try:
+        data = json.loads(text, object_pairs_hook=_no_duplicates, parse_float=_parse_float,
+                          parse_int=_parse_int, parse_constant=_parse_constant)
+    except json.JSONDecodeError as exc:
+        raise ScenarioError(
+            f"{source}: invalid JSON at line {exc.lineno} column {exc.colno}: {exc.msg}"
+        ) from None
+    except _DuplicateKey as exc:
+        raise ScenarioError(f"{source}: duplicate key {shown(exc.key)}") from None
+    except RecursionError:  # pragma: no cover - the depth check comes first
+        raise ScenarioError(f"{source}: nested too deep") from None
+    bad = _find_bad(data, "")
+    if bad is not None:
+        where, value = bad
+        raise ScenarioError(f"{source}: {where or 'the input'} must be {value.why}, "
+                            f"got {value.text}")
+    return data
 
 
 def _unknown(source: str, where: str, keys: Mapping[str, Any], valid: tuple[str, ...]) -> None:
@@ -102,23 +247,36 @@ def _unknown(source: str, where: str, keys: Mapping[str, Any], valid: tuple[str,
             )
 
 
-def _number(source: str, path: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise ScenarioError(f"{source}: {path} must be a finite number, got {value!r}")
-    return float(value)
+def _number(source: str, path: str, value: Any, *, bound: float | None = None) -> float:
+    ok = isinstance(value, (int, float)) and not isinstance(value, bool)
+    number = float(value) if ok else math.nan  # ints are at most 18 digits (parse_json)
+    if not math.isfinite(number):
+        raise ScenarioError(f"{source}: {path} must be a finite number, got {shown(value)}")
+    if bound is not None and abs(number) > bound:
+        raise ScenarioError(
+            f"{source}: {path} must be within +-{bound:g} (the coordinate extent), "
+            f"got {shown(value)}"
+        )
+    return number
 
 
 def _rows(source: str, name: str, value: Any, width: int, exact: bool) -> np.ndarray:
     """A list of number rows as (N, width) (extra columns dropped unless ``exact``)."""
     if not isinstance(value, list):
-        raise ScenarioError(f"{source}: {name} must be a list of rows, got {value!r}")
+        raise ScenarioError(f"{source}: {name} must be a list of rows, got {shown(value)}")
+    if len(value) > MAX_ROWS:
+        raise ScenarioError(
+            f"{source}: {name} has {len(value)} rows; the limit is {MAX_ROWS}"
+        )
     want = f"{width} numbers" if exact else f"at least {width} numbers"
     out = np.zeros((len(value), width))
     for i, row in enumerate(value):
         if not isinstance(row, list) or len(row) < width or (exact and len(row) != width):
-            raise ScenarioError(f"{source}: {name}[{i}] must be a list of {want}, got {row!r}")
+            raise ScenarioError(
+                f"{source}: {name}[{i}] must be a list of {want}, got {shown(row)}"
+            )
         for j, v in enumerate(row):
-            number = _number(source, f"{name}[{i}][{j}]", v)
+            number = _number(source, f"{name}[{i}][{j}]", v, bound=MAX_COORDINATE)
             if j < width:
                 out[i, j] = number
     return out
@@ -126,7 +284,7 @@ def _rows(source: str, name: str, value: Any, width: int, exact: bool) -> np.nda
 
 def _per_robot(source: str, name: str, value: Any, m: int) -> list[Any]:
     if not isinstance(value, list):
-        raise ScenarioError(f"{source}: {name} must be a list, got {value!r}")
+        raise ScenarioError(f"{source}: {name} must be a list, got {shown(value)}")
     if len(value) != m:
         raise ScenarioError(
             f"{source}: {name} has {len(value)} entries, expected {m} (one per robot)"
@@ -136,17 +294,21 @@ def _per_robot(source: str, name: str, value: Any, m: int) -> list[Any]:
 
 def _spec(source: str, raw: Any, degrees: bool) -> ViewSpec:
     if not isinstance(raw, dict):
-        raise ScenarioError(f"{source}: spec must be an object, got {raw!r}")
+        raise ScenarioError(f"{source}: spec must be an object, got {shown(raw)}")
     _unknown(source, "spec.", raw, SPEC_KEYS)
     for key in ("d_opt", "sigma"):
         if key not in raw:
             raise ScenarioError(f"{source}: spec.{key} is required")
+        if raw[key] is None:
+            raise ScenarioError(f"{source}: spec.{key} is required (a number), got null")
     values: dict[str, Any] = {}
     for key in SPEC_KEYS:
         if raw.get(key) is not None:
             values[key] = _number(source, f"spec.{key}", raw[key])
     if degrees and "fov" in values and not 0 < values["fov"] <= 360:
-        raise ScenarioError(f"{source}: spec.fov must be in (0, 360] degrees, got {raw['fov']!r}")
+        raise ScenarioError(
+            f"{source}: spec.fov must be in (0, 360] degrees, got {shown(raw['fov'])}"
+        )
     for key in ("facing_offset", "fov"):
         if degrees and key in values:
             values[key] = math.radians(values[key])
@@ -161,26 +323,31 @@ def _spec(source: str, raw: Any, degrees: bool) -> ViewSpec:
 
 def _planner(source: str, spec: ViewSpec, raw: Any) -> Planner:
     if not isinstance(raw, dict):
-        raise ScenarioError(f"{source}: options must be an object, got {raw!r}")
+        raise ScenarioError(f"{source}: options must be an object, got {shown(raw)}")
     _unknown(source, "options.", raw, OPTION_KEYS)
     opts = dict(raw)
     policy_opts = opts.pop("assignment_options", None) or {}
     if not isinstance(policy_opts, dict):
         raise ScenarioError(
-            f"{source}: options.assignment_options must be an object, got {policy_opts!r}"
+            f"{source}: options.assignment_options must be an object, got {shown(policy_opts)}"
         )
+    for key in [k for k, v in opts.items() if v is None]:
+        del opts[key]  # null: the default, as in spec
     name = opts.get("assignment", "greedy")
+    if not isinstance(name, str):
+        raise ScenarioError(
+            f"{source}: options.assignment must be a policy name, got {shown(name)}"
+        )
     if policy_opts:
         try:
-            opts["assignment"] = make_policy(name, **policy_opts)
+            opts["assignment"] = make_assignment_rule(name, **policy_opts)
         except FrontviewError as exc:
-            msg = str(exc)
-            for owner in ("EnergyPolicy.", "GreedyPolicy.", "HungarianPolicy."):
-                msg = msg.replace(owner, "options.assignment_options.")
+            msg = re.sub(r"\b[A-Z]\w*(?:Policy|Rule)\.", "options.assignment_options.",
+                         str(exc))
             raise ScenarioError(f"{source}: options.assignment: {msg}") from None
     try:
         return Planner(spec, **opts)
-    except (FrontviewError, TypeError, ValueError) as exc:
+    except (FrontviewError, TypeError, ValueError, OverflowError) as exc:
         raise ScenarioError(f"{source}: {str(exc).replace('Planner.', 'options.')}") from None
 
 
@@ -204,12 +371,7 @@ def load_request(text: str, *, source: str = "<input>") -> tuple[Planner, dict[s
     ...
     frontview.errors.ScenarioError: in.json: spec.sigma must be > 0, got -1.0
     """
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise ScenarioError(
-            f"{source}: invalid JSON at line {exc.lineno} column {exc.colno}: {exc.msg}"
-        ) from None
+    data = parse_json(text, source=source)
     if not isinstance(data, dict):
         raise ScenarioError(f"{source}: the input must be a JSON object, got {type(data).__name__}")
     _unknown(source, "", data, TOP_KEYS)
@@ -218,10 +380,11 @@ def load_request(text: str, *, source: str = "<input>") -> tuple[Planner, dict[s
             raise ScenarioError(f"{source}: {key} is required")
     angles = data.get("angles", "deg")
     if angles not in ("deg", "rad"):
-        raise ScenarioError(f"{source}: angles must be 'deg' or 'rad', got {angles!r}")
+        raise ScenarioError(f"{source}: angles must be 'deg' or 'rad', got {shown(angles)}")
     degrees = angles == "deg"
     spec = _spec(source, data["spec"], degrees)
-    planner = _planner(source, spec, data.get("options", {}))
+    options = data.get("options")
+    planner = _planner(source, spec, {} if options is None else options)
     robots = _rows(source, "robots", data["robots"], 2, exact=False)
     targets = _rows(source, "targets", data["targets"], 3, exact=True)
     if degrees:
@@ -232,14 +395,18 @@ def load_request(text: str, *, source: str = "<input>") -> tuple[Planner, dict[s
         flags = _per_robot(source, "available", data["available"], m)
         for i, v in enumerate(flags):
             if not isinstance(v, bool):
-                raise ScenarioError(f"{source}: available[{i}] must be true or false, got {v!r}")
+                raise ScenarioError(
+                    f"{source}: available[{i}] must be true or false, got {shown(v)}"
+                )
         call["available"] = np.asarray(flags, dtype=bool)
     if data.get("energy_used") is not None:
         values = _per_robot(source, "energy_used", data["energy_used"], m)
         energy = np.array([_number(source, f"energy_used[{i}]", v) for i, v in enumerate(values)])
         if np.any(energy < 0):
             i = int(np.flatnonzero(energy < 0)[0])
-            raise ScenarioError(f"{source}: energy_used[{i}] must be >= 0, got {values[i]!r}")
+            raise ScenarioError(
+                f"{source}: energy_used[{i}] must be >= 0, got {shown(values[i])}"
+            )
         call["energy_used"] = energy
     if data.get("previous") is not None:
         if not isinstance(data["previous"], dict):

@@ -3,25 +3,27 @@
 Outputs go to ``--out`` (default ``out/<scenario name>/``): ``trace.npz``,
 ``metrics.json``, ``trajectories.png``, ``evaluation.png`` and, with
 ``--animate``, ``animation.gif`` or ``animation.mp4``. Everything is first
-written to a staging folder beside the output folder and only then moved in,
-file by file with atomic renames, so a run that fails leaves earlier results
-untouched.
+written to a staging folder beside the output folder, which then replaces it in
+one atomic swap (:func:`frontview._io.staged_folder`), so a run that fails, is
+interrupted (SIGINT, SIGTERM: exit 130 or 143, one line, no traceback, partial
+outputs discarded) or is killed leaves the earlier results untouched; a staging
+folder left by a killed run is removed by the next run into the same folder.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
-import shutil
+import signal
 import sys
-import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, TextIO
 
-from .._io import write_json
+from .._io import staged_folder, write_json
 from ..metrics import Metrics, compute_metrics
 from ..rng import Seed
 from ..scenario import load_scenario, simulate
@@ -94,9 +96,7 @@ def write_outputs(
     from ..plotting.trajectories import plot_trajectories
 
     metrics = compute_metrics(trace) if metrics is None else metrics
-    out.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{out.name}.staging.", dir=out.parent))
-    try:
+    with staged_folder(out) as staging:
         names = ["trace.npz", "metrics.json", "trajectories.png", "evaluation.png"]
         trace.save(staging / "trace.npz")
         write_json(staging / "metrics.json", metrics.to_dict())
@@ -111,11 +111,6 @@ def write_outputs(
             name = f"animation.{animate}"
             write_animation(trace, staging / name, fmt=animate)
             names.append(name)
-        out.mkdir(parents=True, exist_ok=True)
-        for name in names:
-            os.replace(staging / name, out / name)
-    finally:
-        shutil.rmtree(staging, ignore_errors=True)
     return tuple(out / n for n in names)
 
 
@@ -175,20 +170,91 @@ def add_parser(subparsers: Any) -> None:
     parser.add_argument("--progress", choices=("auto", "always", "never"), default="auto",
                         help="progress bar on stderr: auto (default) shows it on a terminal "
                              "for runs longer than half a second, always shows it at once")
+    parser.add_argument("--view", action="store_true",
+                        help="also write replay.html, a self-contained HTML replay")
+    parser.add_argument("--live", action="store_true",
+                        help="first stream the run to the Foxglove app while it steps "
+                             "(ws://127.0.0.1:PORT; needs the viz extra), then write outputs")
+    parser.add_argument("--live-port", type=int, default=8765,
+                        help="port of --live (default 8765; 0 picks a free one)")
+    parser.add_argument("--live-speed", type=float, default=1.0,
+                        help="simulated seconds per second for --live (default 1: real "
+                             "time; 0: as fast as it runs)")
+    parser.add_argument("--live-wait", type=float, default=0.0,
+                        help="seconds --live waits for the app to connect before stepping")
     parser.set_defaults(func=run)
 
 
+def _live(args: argparse.Namespace) -> None:
+    from ..viz.live import LiveOptions, live_scenario
+
+    options = LiveOptions(port=args.live_port, wait_for_client=args.live_wait,
+                          speed=args.live_speed if args.live_speed > 0 else None)
+    report = live_scenario(args.scenario, seed=args.seed, options=options,
+                           on_start=lambda s: print(f"live: {s.url} (open it in Foxglove)",
+                                                    flush=True))
+    print(f"live: streamed {report.samples} samples and {report.plans} plans in "
+          f"{report.seconds:.1f} s")
+
+
+class RunInterrupted(KeyboardInterrupt):
+    """SIGINT or SIGTERM arrived during ``frontview run`` (a KeyboardInterrupt, so that
+    ``except Exception`` in the simulation does not swallow it)."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signum)
+        self.signum = signum
+
+
+def _interruptible(func: Callable[[argparse.Namespace], int]) -> Callable[..., int]:
+    """Turn SIGINT/SIGTERM into :class:`RunInterrupted`: staged outputs are discarded on the
+    way out, one line is printed and the exit code is 128 + the signal number."""
+
+    def wrapper(args: argparse.Namespace) -> int:
+        def stop(signum: int, frame: Any) -> None:
+            for sig in (signal.SIGINT, signal.SIGTERM):  # once: let the cleanup finish
+                signal.signal(sig, signal.SIG_IGN)
+            raise RunInterrupted(signum)
+
+        try:
+            old = {sig: signal.signal(sig, stop) for sig in (signal.SIGINT, signal.SIGTERM)}
+        except ValueError:  # not the main thread: no handlers, default behaviour
+            return func(args)
+        try:
+            return func(args)
+        except RunInterrupted as exc:
+            name = signal.Signals(exc.signum).name
+            print(f"frontview run: interrupted by {name}; partial outputs discarded, "
+                  "earlier results left as they were", file=sys.stderr)
+            return 128 + exc.signum
+        finally:
+            for sig, handler in old.items():
+                signal.signal(sig, handler)
+
+    wrapper.__doc__ = func.__doc__
+    return wrapper
+
+
+@_interruptible
 def run(args: argparse.Namespace) -> int:
     """Entry point of ``frontview run``."""
     show = args.progress == "always" or (args.progress == "auto" and sys.stderr.isatty())
     delay = 0.0 if args.progress == "always" else 0.5
     bar = ProgressBar(sys.stderr, f"simulating {args.scenario}", delay=delay) if show else None
+    if getattr(args, "live", False):
+        _live(args)
     result = run_scenario(args.scenario, args.out, seed=args.seed, animate=args.animate,
                           progress=bar)
     m = result.metrics
     print(f"{result.trace.meta.get('name')}: mean evaluation {m.mean_evaluation:.3f}, "
           f"coverage {m.coverage:.3f}, cameras used {m.cameras_used_mean:.2f}, "
           f"handoffs {m.handoffs}")
+    if getattr(args, "view", False):
+        from ..viz.replay import write_replay
+
+        result = dataclasses.replace(
+            result, files=(*result.files, write_replay(result.trace,
+                                                       result.out / "replay.html").path))
     for path in result.files:
         print(f"wrote {path}")
     return 0

@@ -18,50 +18,26 @@ import os
 import shutil
 import sys
 import tempfile
-import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any, TextIO
+from typing import Any
 
 from .._io import write_text
+from ..errors import ParameterError
 from ..experiments.stats import CI_METHODS, mean_ci
 from ..experiments.sweep import SerialExecutor, SweepResult, load_sweep_spec, run_sweep
 from ..experiments.tables import has_parquet, markdown_table
+from ._common import RunProgress, check_out_folder, float_type, int_type, progress_wanted
 
-__all__ = ["RunProgress", "add_executor_options", "add_parser", "open_executor", "run",
-           "staged_outputs"]
-
-
-class RunProgress:
-    """``label [#####.....] done/total runs  elapsed`` on a stream, redrawn in place.
-
-    Parameters
-    ----------
-    stream : text stream
-    label : str
-    width : int
-        Characters of the bar.
-    """
-
-    def __init__(self, stream: TextIO, label: str, *, width: int = 30) -> None:
-        self.stream, self.label, self.width = stream, label, width
-        self.start = time.perf_counter()
-
-    def __call__(self, done: int, total: int) -> None:
-        frac = done / total if total else 1.0
-        filled = round(self.width * frac)
-        bar = "#" * filled + "." * (self.width - filled)
-        elapsed = time.perf_counter() - self.start
-        self.stream.write(f"\r{self.label} [{bar}] {done}/{total} runs  {elapsed:6.1f} s")
-        if done >= total:
-            self.stream.write("\n")
-        self.stream.flush()
+__all__ = ["RunProgress", "add_executor_options", "add_parser", "open_executor", "progress_for",
+           "run", "staged_outputs"]
 
 
 def progress_for(choice: str, label: str) -> Callable[[int, int], None] | None:
-    """The progress callback for ``--progress`` (auto: only on a terminal)."""
-    if choice == "always" or (choice == "auto" and sys.stderr.isatty()):
+    """The progress callback for ``--progress`` (auto: only on a terminal): a tqdm bar of runs
+    with elapsed time and ETA, updated after every run (with ``--jobs 1`` too)."""
+    if progress_wanted(choice):
         return RunProgress(sys.stderr, label)
     return None
 
@@ -82,13 +58,15 @@ def open_executor(jobs: int | None, dask: str | None, *, timeout: float = 20.0) 
         try:
             from distributed import Client
         except ImportError:
-            raise ValueError(
+            raise ParameterError(
                 "--dask needs the distributed package: pip install 'frontview[dask]'"
             ) from None
         try:
             client = Client(dask, timeout=f"{timeout}s")
         except (OSError, TimeoutError) as exc:
-            raise ValueError(f"could not connect to the Dask scheduler at {dask}: {exc}") from None
+            raise ParameterError(
+                f"could not connect to the Dask scheduler at {dask}: {exc}"
+            ) from None
         try:
             yield client.get_executor(pure=False)
         finally:
@@ -100,8 +78,13 @@ def open_executor(jobs: int | None, dask: str | None, *, timeout: float = 20.0) 
 
 
 @contextmanager
-def staged_outputs(out: Path) -> Iterator[Path]:
-    """A staging folder beside ``out``; on success its files are moved into ``out``."""
+def staged_outputs(out: Path, *, given: bool = True) -> Iterator[Path]:
+    """A staging folder beside ``out``; on success its files are moved into ``out``.
+
+    ``out`` is created, but its parent folders only when ``given`` is False
+    (a default path): see :func:`~frontview.commands._common.check_out_folder`.
+    """
+    check_out_folder(out, given=given)
     out.parent.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(prefix=f".{out.name}.staging.", dir=out.parent))
     try:
@@ -115,15 +98,17 @@ def staged_outputs(out: Path) -> Iterator[Path]:
 
 def add_executor_options(parser: argparse.ArgumentParser) -> None:
     """``--jobs``, ``--dask`` and ``--progress``, shared by sweep and compare."""
-    parser.add_argument("--jobs", type=int, default=None, metavar="N",
+    parser.add_argument("--jobs", type=int_type(minimum=1), default=None, metavar="N",
                         help="local worker processes (default: one per CPU; 1 runs in this "
                              "process)")
     parser.add_argument("--dask", default=None, metavar="tcp://HOST:PORT",
                         help="run on the Dask cluster with this scheduler address instead")
-    parser.add_argument("--dask-timeout", type=float, default=20.0, metavar="SECONDS",
+    parser.add_argument("--dask-timeout", type=float_type(low=0, low_open=True), default=20.0,
+                        metavar="SECONDS",
                         help="how long to wait for the Dask scheduler (default 20)")
     parser.add_argument("--progress", choices=("auto", "always", "never"), default="auto",
-                        help="progress bar on stderr: auto (default) on a terminal only")
+                        help="progress bar on stderr, with ETA, updated after every run: "
+                             "auto (default) on a terminal only")
 
 
 def _cells(result: SweepResult, summary: list[dict[str, Any]], confidence: float,
@@ -159,7 +144,8 @@ def add_parser(subparsers: Any) -> None:
     parser.add_argument("--format", choices=("auto", "csv", "parquet"), default="auto",
                         help="table format: csv, parquet (needs pyarrow) or auto (default: csv, "
                              "and parquet too when pyarrow is importable)")
-    parser.add_argument("--confidence", type=float, default=0.95,
+    parser.add_argument("--confidence", default=0.95,
+                        type=float_type(low=0, high=1, low_open=True, high_open=True),
                         help="confidence level of the intervals (default 0.95)")
     parser.add_argument("--ci", choices=CI_METHODS, default="t",
                         help="interval method: t (Student, default) or bootstrap (percentile)")
@@ -169,29 +155,31 @@ def add_parser(subparsers: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Entry point of ``frontview sweep``."""
-    if not 0.0 < args.confidence < 1.0:
-        raise ValueError(f"--confidence must be in (0, 1), got {args.confidence}")
-    if args.jobs is not None and args.jobs < 1:
-        raise ValueError(f"--jobs must be >= 1, got {args.jobs}")
     if args.format == "parquet" and not has_parquet():
-        raise ValueError("--format parquet needs pyarrow (pip install pyarrow)")
+        raise ParameterError("--format parquet needs pyarrow (pip install pyarrow)")
     spec = load_sweep_spec(args.spec)
     out = args.out if args.out is not None else Path("out") / f"sweep-{spec.name}"
+    check_out_folder(out, given=args.out is not None)  # before hours of runs, not after
     formats = {"csv": ("csv",), "parquet": ("parquet",)}.get(
         args.format, ("csv", "parquet") if has_parquet() else ("csv",))
     with open_executor(args.jobs, args.dask, timeout=args.dask_timeout) as executor:
         result = run_sweep(spec, executor=executor, max_workers=args.jobs,
-                           progress=progress_for(args.progress, f"sweep {spec.name}"))
+                           progress=progress_for(args.progress, f"sweep {spec.name}"),
+                           warn_identical=False)
+    same = result.identical_note()
+    if same is not None:
+        print(f"frontview sweep: warning: {same}", file=sys.stderr)
     summary = result.summary(confidence=args.confidence, method=args.ci)
     header, body = _cells(result, summary, args.confidence, args.ci)
     table = markdown_table(header, body)
-    with staged_outputs(out) as staging:
+    warning = f"\n**Warning**: {same}.\n" if same is not None else ""
+    with staged_outputs(out, given=args.out is not None) as staging:
         result.write(staging, formats=formats, confidence=args.confidence, method=args.ci)
         write_text(staging / "summary.md",
                    f"# Sweep {spec.name}\n\n{len(result.rows)} runs, seeds "
                    f"{', '.join(map(str, spec.seeds))}; cells are mean "
                    f"[{round(100 * args.confidence)}% {args.ci} interval] over seeds.\n\n"
-                   f"{table}\n")
+                   f"{table}\n{warning}")
         names = sorted(p.name for p in staging.iterdir())
     print(table)
     for name in names:

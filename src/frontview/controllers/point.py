@@ -32,6 +32,7 @@ import numpy as np
 
 from .._validate import FloatArray, positive
 from ..dynamics.unicycle import HEADING, UnicycleLimits, modulo
+from ..errors import ParameterTypeError
 from .base import Controller
 from .registry import register_controller
 
@@ -119,7 +120,9 @@ class PointController(Controller):
         positive("PointController", "k_alpha", self.k_alpha)
         positive("PointController", "arrive_radius", self.arrive_radius)
         if not isinstance(self.reverse, bool):
-            raise TypeError(f"PointController.reverse must be a bool, got {self.reverse!r}")
+            raise ParameterTypeError(
+                f"PointController.reverse must be a bool, got {self.reverse!r}"
+            )
 
     def _law(
         self, state: FloatArray, goals: FloatArray, goal_velocities: FloatArray,

@@ -48,6 +48,7 @@ import numpy as np
 
 from .._validate import FloatArray, non_negative, positive
 from ..dynamics.unicycle import HEADING, UnicycleLimits
+from ..errors import ParameterError, ParameterTypeError
 from .base import Controller
 from .point import regulate
 from .registry import register_controller
@@ -98,7 +99,7 @@ class TrackingController(Controller):
     >>> TrackingController(feedforward=2.0)
     Traceback (most recent call last):
     ...
-    ValueError: TrackingController.feedforward must be in [0, 1], got 2.0
+    frontview.errors.ParameterError: TrackingController.feedforward must be in [0, 1], got 2.0
     """
 
     name: ClassVar[str] = "kanayama"
@@ -118,11 +119,13 @@ class TrackingController(Controller):
             positive("TrackingController", name, getattr(self, name))
         non_negative("TrackingController", "feedforward", self.feedforward)
         if self.feedforward > 1:
-            raise ValueError(
+            raise ParameterError(
                 f"TrackingController.feedforward must be in [0, 1], got {self.feedforward!r}"
             )
         if not isinstance(self.reverse, bool):
-            raise TypeError(f"TrackingController.reverse must be a bool, got {self.reverse!r}")
+            raise ParameterTypeError(
+                f"TrackingController.reverse must be a bool, got {self.reverse!r}"
+            )
 
     def _law(
         self, state: FloatArray, goals: FloatArray, goal_velocities: FloatArray,

@@ -22,6 +22,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from .._validate import FloatArray
+from ..errors import ParameterError, ParameterTypeError
 
 __all__ = ["Battery", "energy_draw"]
 
@@ -32,11 +33,11 @@ def _check(name: str, value: Any, *, strict: bool) -> None:
     except (TypeError, ValueError):
         arr = None
     if arr is None or arr.ndim > 1:
-        raise TypeError(f"Battery.{name} must be a number, got {value!r}")
+        raise ParameterTypeError(f"Battery.{name} must be a number, got {value!r}")
     bad = ~np.isfinite(arr) | ((arr <= 0) if strict else (arr < 0))
     if np.any(bad):
         shown = value if arr.ndim == 0 else float(arr[np.argmax(bad)])
-        raise ValueError(f"Battery.{name} must be {'> 0' if strict else '>= 0'}, got {shown!r}")
+        raise ParameterError(f"Battery.{name} must be {'> 0' if strict else '>= 0'}, got {shown!r}")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -61,7 +62,7 @@ class Battery:
     >>> Battery(per_meter=-1.0)
     Traceback (most recent call last):
     ...
-    ValueError: Battery.per_meter must be >= 0, got -1.0
+    frontview.errors.ParameterError: Battery.per_meter must be >= 0, got -1.0
     """
 
     ANGLES: ClassVar[tuple[str, ...]] = ()
@@ -80,7 +81,7 @@ class Battery:
     def stack(cls, items: Sequence[Battery]) -> Battery:
         """One battery object whose fields are ``(M,)`` arrays, robot m from ``items[m]``."""
         if len(items) == 0:
-            raise ValueError("Battery.stack needs at least one robot's battery")
+            raise ParameterError("Battery.stack needs at least one robot's battery")
         return cls(**{
             f.name: np.array([np.asarray(getattr(i, f.name), dtype=np.float64) for i in items])
             for f in fields(cls)

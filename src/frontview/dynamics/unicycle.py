@@ -32,6 +32,7 @@ from typing import Any, ClassVar, NamedTuple
 import numpy as np
 
 from .._validate import FloatArray, as_matrix
+from ..errors import ParameterError, ParameterTypeError
 
 __all__ = [
     "HEADING",
@@ -102,12 +103,12 @@ def _check_limit(owner: str, name: str, value: Any, *, allow_inf: bool) -> None:
     except (TypeError, ValueError):
         arr = None
     if arr is None or arr.ndim > 1:
-        raise TypeError(f"{owner}.{name} must be a number, got {value!r}")
+        raise ParameterTypeError(f"{owner}.{name} must be a number, got {value!r}")
     bad = np.isnan(arr) | (arr <= 0) | (np.isinf(arr) if not allow_inf else False)
     if np.any(bad):
         shown = value if arr.ndim == 0 else float(arr[np.argmax(bad)])
         bound = "> 0" if allow_inf else "> 0 and finite"
-        raise ValueError(f"{owner}.{name} must be {bound}, got {shown!r}")
+        raise ParameterError(f"{owner}.{name} must be {bound}, got {shown!r}")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -127,9 +128,9 @@ class UnicycleLimits:
         Largest change of speed, m/s^2; default 0.5; ``inf`` for none.
     max_turn_accel : float
         Largest change of turn rate, rad/s^2; default 10.0; ``inf`` for none.
-    max_pan_rate : float
-        Largest rate of the camera's pan in the world frame, rad/s; default
-        ``inf`` (the paper's holonomic pointing: the camera aims at once).
+
+    The pan camera's rate limit is the camera's own
+    (:class:`frontview.bodies.PanCamera`).
 
     Examples
     --------
@@ -138,22 +139,21 @@ class UnicycleLimits:
     >>> UnicycleLimits(max_speed=-1.0)
     Traceback (most recent call last):
     ...
-    ValueError: UnicycleLimits.max_speed must be > 0 and finite, got -1.0
+    frontview.errors.ParameterError: UnicycleLimits.max_speed must be > 0 and finite, got -1.0
     """
 
     #: fields given in degrees (``<name>_deg``) in scenario files
-    ANGLES: ClassVar[tuple[str, ...]] = ("max_turn_rate", "max_turn_accel", "max_pan_rate")
+    ANGLES: ClassVar[tuple[str, ...]] = ("max_turn_rate", "max_turn_accel")
 
     max_speed: float | FloatArray = 0.25
     max_turn_rate: float | FloatArray = 4.0
     max_accel: float | FloatArray = 0.5
     max_turn_accel: float | FloatArray = 10.0
-    max_pan_rate: float | FloatArray = math.inf
 
     def __post_init__(self) -> None:
         _check_limit("UnicycleLimits", "max_speed", self.max_speed, allow_inf=False)
         _check_limit("UnicycleLimits", "max_turn_rate", self.max_turn_rate, allow_inf=False)
-        for name in ("max_accel", "max_turn_accel", "max_pan_rate"):
+        for name in ("max_accel", "max_turn_accel"):
             _check_limit("UnicycleLimits", name, getattr(self, name), allow_inf=True)
 
     def take(self, rows: np.ndarray) -> UnicycleLimits:
@@ -187,7 +187,7 @@ class UnicycleLimits:
         array([0.25, 0.1 ])
         """
         if len(items) == 0:
-            raise ValueError("UnicycleLimits.stack needs at least one robot's limits")
+            raise ParameterError("UnicycleLimits.stack needs at least one robot's limits")
         return cls(**{
             f.name: np.array([np.asarray(getattr(i, f.name), dtype=np.float64) for i in items])
             for f in fields(cls)

@@ -18,6 +18,7 @@ from .generator import GeneratedScenario, GeneratorConfig, generate_scenario
 from .stats import CI_METHODS, Interval, mean_ci, paired_difference
 from .sweep import (
     METRIC_COLUMNS,
+    IdenticalRunsWarning,
     SerialExecutor,
     SweepResult,
     SweepSpec,
@@ -37,6 +38,7 @@ __all__ = [
     "Comparison",
     "GeneratedScenario",
     "GeneratorConfig",
+    "IdenticalRunsWarning",
     "Interval",
     "SerialExecutor",
     "SweepResult",

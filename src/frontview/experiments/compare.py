@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import os
+import warnings
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,11 +26,11 @@ import numpy as np
 
 from ..errors import ScenarioError
 from ..metrics import LIFETIME_LEVEL, LIFETIME_WINDOW
-from ..policies.registry import get_policy
+from ..policies.registry import split_policy_spec
 from ..scenario.io import builtin_text, parse_yaml
 from ..scenario.schema import parse_scenario
 from .stats import Interval, mean_ci, paired_difference
-from .sweep import SweepResult, SweepSpec, run_sweep
+from .sweep import IdenticalRunsWarning, SweepResult, SweepSpec, run_sweep
 from .tables import markdown_table, write_table
 
 __all__ = ["TABLE_METRICS", "Comparison", "compare_policies", "policy_grid", "scenario_document"]
@@ -76,8 +77,10 @@ def policy_grid(
 ) -> list[dict[str, list[Any]]]:
     """One grid per policy: ``{"policy": [name], "policy.<option>": [value], ...}``.
 
-    Options of the base scenario's own ``policy`` mapping are kept for that
-    policy, under those of ``options``.
+    A policy is a name or ``NAME:KEY=VALUE[:KEY=VALUE...]``
+    (:func:`frontview.policies.parse_policy_spec`), e.g.
+    ``paper:assignment=energy``. Options of the base scenario's own ``policy``
+    mapping are kept for that policy, under those of the spec and of ``options``.
 
     Raises
     ------
@@ -86,8 +89,10 @@ def policy_grid(
 
     Examples
     --------
-    >>> policy_grid(["paper", "energy"], {"energy": {"weight": 0.2}})
-    [{'policy': ['paper']}, {'policy': ['energy'], 'policy.weight': [0.2]}]
+    >>> policy_grid(["paper", "paper:assignment=energy"],
+    ...             {"paper:assignment=energy": {"energy_weight": 0.2}})
+    [{'policy': ['paper']}, {'policy': ['paper'], 'policy.assignment': ['energy'],
+     'policy.energy_weight': [0.2]}]
     """
     from ..policies.registry import make_options
 
@@ -100,13 +105,14 @@ def policy_grid(
         if name not in policies:
             raise ScenarioError(f"options given for {name!r}, which is not among {list(policies)}")
     grids = []
-    for name in policies:
-        entry = get_policy(name)
+    for text in policies:
+        name, given = split_policy_spec(text)
         merged: dict[str, Any] = {}
         if isinstance(base, Mapping) and base.get("kind") == name:
             merged.update({k: v for k, v in base.items() if k != "kind"})
-        merged.update(extra.get(name, {}))
-        make_options(entry, merged)  # validates names and values now, not in a worker
+        merged.update(given)
+        merged.update(extra.get(text, {}))
+        make_options(name, merged)  # validates names and values now, not in a worker
         grid: dict[str, list[Any]] = {"policy": [name]}
         grid.update({f"policy.{k}": [v] for k, v in merged.items()})
         grids.append(grid)
@@ -204,8 +210,23 @@ class Comparison:
         lines.insert(1, "  ".join("-" * w for w in widths))
         return "\n".join(lines)
 
+    @property
+    def identical_policies(self) -> tuple[str, ...]:
+        """Policies whose seeds all gave identical runs (zero-width intervals)."""
+        return tuple(self.labels[i] for i in self.result.identical_points())
+
+    def identical_note(self) -> str | None:
+        """A warning sentence when some policy's seeds gave identical runs, else None."""
+        same = self.identical_policies
+        if not same:
+            return None
+        return (f"all {len(self.seeds)} seeds gave identical runs for {', '.join(same)}: "
+                f"scenario {self.scenario} has no randomness there, so the intervals have "
+                "zero width and more seeds add nothing (vary the scenario, e.g. random_walk "
+                "targets, traffic or perception noise, or use a generator)")
+
     def note(self) -> str:
-        """What the numbers are (seeds, interval, lifetime definition)."""
+        """What the numbers are (seeds, interval, lifetime definition, identical seeds)."""
         spec = self.result.spec
         seeds = self.seeds
         span = f"{seeds[0]}..{seeds[-1]}" if seeds == tuple(range(seeds[0], seeds[-1] + 1)) \
@@ -217,7 +238,7 @@ class Comparison:
             f"coverage averaged over a centred {spec.lifetime_window:g} s window is at least "
             f"{spec.lifetime_level:g}; 'censored' counts runs where the team outlived the run "
             "(their lifetime is the duration, a lower bound)."
-        )
+        ) + (f" Warning: {same}." if (same := self.identical_note()) else "")
 
     def to_markdown(self) -> str:
         """A Markdown report: heading, table and note."""
@@ -280,6 +301,12 @@ def compare_policies(
     -------
     Comparison
 
+    Warns
+    -----
+    IdenticalRunsWarning
+        When every seed of some policy gave the same run (see
+        :meth:`Comparison.identical_note`).
+
     Examples
     --------
     >>> from frontview.experiments import SerialExecutor
@@ -311,8 +338,13 @@ def compare_policies(
     spec = SweepSpec(name=f"compare-{name}", scenario=doc, generator=generator, source=label,
                      grid=grids, seeds=seed_list, lifetime_level=lifetime_level,
                      lifetime_window=lifetime_window)
-    result = run_sweep(spec, executor=executor, max_workers=max_workers, progress=progress)
+    result = run_sweep(spec, executor=executor, max_workers=max_workers, progress=progress,
+                       warn_identical=False)
     labels = tuple(_label(p["policy"], p) for p in spec.points())
-    return Comparison(result=result, policies=tuple(policies), labels=labels, scenario=name,
-                      confidence=confidence, method=method)
+    cmp = Comparison(result=result, policies=tuple(policies), labels=labels, scenario=name,
+                     confidence=confidence, method=method)
+    note = cmp.identical_note()
+    if note is not None:
+        warnings.warn(f"compare {name}: {note}", IdenticalRunsWarning, stacklevel=2)
+    return cmp
 

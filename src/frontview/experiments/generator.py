@@ -35,6 +35,7 @@ import yaml
 from shapely.geometry import LineString, box
 
 from .._validate import FloatArray
+from ..errors import ParameterError
 from ..scenario.schema import TOP_KEYS, Scenario, parse_scenario
 
 __all__ = ["TARGET_MOTIONS", "GeneratedScenario", "GeneratorConfig", "generate_scenario"]
@@ -96,7 +97,7 @@ class GeneratorConfig:
     >>> GeneratorConfig(n_targets=0)
     Traceback (most recent call last):
     ...
-    ValueError: GeneratorConfig.n_targets must be an int >= 1, got 0
+    frontview.errors.ParameterError: GeneratorConfig.n_targets must be an int >= 1, got 0
     """
 
     n_cameras: int = 6
@@ -130,41 +131,45 @@ class GeneratorConfig:
                           ("n_waypoints", 2)):
             value = getattr(self, name)
             if not isinstance(value, int) or isinstance(value, bool) or value < low:
-                raise ValueError(f"GeneratorConfig.{name} must be an int >= {low}, got {value!r}")
+                raise ParameterError(
+                    f"GeneratorConfig.{name} must be an int >= {low}, got {value!r}"
+                )
         for name in ("arena", "target_speed", "obstacle_size"):
             pair = _pair(name, getattr(self, name))
             object.__setattr__(self, name, pair)
             if not 0.0 < pair[0] or (name != "arena" and pair[0] > pair[1]):
                 want = "> 0" if name == "arena" else "0 < low <= high"
-                raise ValueError(f"GeneratorConfig.{name} must be {want}, got {pair!r}")
+                raise ParameterError(f"GeneratorConfig.{name} must be {want}, got {pair!r}")
         if self.arena[1] <= 0:
-            raise ValueError(f"GeneratorConfig.arena must be > 0, got {self.arena!r}")
+            raise ParameterError(f"GeneratorConfig.arena must be > 0, got {self.arena!r}")
         for name in ("robot_speed", "duration", "dt", "plan_dt", "d_opt", "sigma", "threshold",
                      "battery_capacity"):
             _number(name, getattr(self, name), strict=True)
         for name in ("turn_std", "margin", "hysteresis", "per_meter", "per_radian", "idle_power"):
             _number(name, getattr(self, name), strict=False)
         if self.target_motion not in TARGET_MOTIONS:
-            raise ValueError(
+            raise ParameterError(
                 f"GeneratorConfig.target_motion must be one of {TARGET_MOTIONS}, "
                 f"got {self.target_motion!r}"
             )
         if self.target_motion == "random_walk" and self.n_obstacles:
-            raise ValueError(
+            raise ParameterError(
                 "GeneratorConfig.target_motion 'random_walk' ignores obstacles; use 'waypoints' "
                 f"or 'auto' with n_obstacles = {self.n_obstacles}"
             )
         if min(self.arena) <= 2 * self.margin:
-            raise ValueError(
+            raise ParameterError(
                 f"GeneratorConfig.margin must leave room in the arena, got {self.margin!r} "
                 f"for arena {self.arena!r}"
             )
         if self.policy is not None and not isinstance(self.policy, str):
-            raise ValueError(f"GeneratorConfig.policy must be a policy name, got {self.policy!r}")
+            raise ParameterError(
+                f"GeneratorConfig.policy must be a policy name, got {self.policy!r}"
+            )
         if not isinstance(self.world, bool):
-            raise ValueError(f"GeneratorConfig.world must be true or false, got {self.world!r}")
+            raise ParameterError(f"GeneratorConfig.world must be true or false, got {self.world!r}")
         if self.world and "world" not in TOP_KEYS:
-            raise ValueError(
+            raise ParameterError(
                 "GeneratorConfig.world needs a scenario schema with a `world` section, "
                 "which this frontview does not have"
             )
@@ -175,7 +180,7 @@ class GeneratorConfig:
         valid = [f.name for f in fields(cls)]
         unknown = sorted(set(data) - set(valid))
         if unknown:
-            raise ValueError(
+            raise ParameterError(
                 f"GeneratorConfig has no field(s) {unknown}; valid: {', '.join(valid)}"
             )
         return cls(**data)
@@ -190,18 +195,18 @@ def _pair(name: str, value: Any) -> tuple[float, float]:
     try:
         a, b = (float(v) for v in value)
     except (TypeError, ValueError):
-        raise ValueError(
+        raise ParameterError(
             f"GeneratorConfig.{name} must be a pair of numbers, got {value!r}"
         ) from None
     if not (math.isfinite(a) and math.isfinite(b)):
-        raise ValueError(f"GeneratorConfig.{name} must be finite, got {value!r}")
+        raise ParameterError(f"GeneratorConfig.{name} must be finite, got {value!r}")
     return (a, b)
 
 
 def _number(name: str, value: Any, *, strict: bool) -> None:
     ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
     if not ok or (value <= 0 if strict else value < 0):
-        raise ValueError(
+        raise ParameterError(
             f"GeneratorConfig.{name} must be {'> 0' if strict else '>= 0'}, got {value!r}"
         )
 
@@ -258,7 +263,7 @@ def _obstacles(cfg: GeneratorConfig, rng: np.random.Generator) -> list[Any]:
         if all(candidate.distance(p) >= 2 * cfg.margin for p in placed):
             placed.append(candidate)
     if len(placed) < cfg.n_obstacles:
-        raise ValueError(
+        raise ParameterError(
             f"could not place {cfg.n_obstacles} obstacles of size {cfg.obstacle_size} with "
             f"margin {cfg.margin} in arena {cfg.arena} (placed {len(placed)})"
         )
@@ -282,7 +287,7 @@ def _free_points(cfg: GeneratorConfig, rng: np.random.Generator, n: int, blocked
         out[got] = p
         got += 1
     if got < n:
-        raise ValueError(f"could not place {n} {what} in the free space of the arena")
+        raise ParameterError(f"could not place {n} {what} in the free space of the arena")
     return out
 
 
@@ -302,7 +307,7 @@ def _loop(cfg: GeneratorConfig, rng: np.random.Generator, start: FloatArray,
         if leg.length > cfg.margin and (blocked is None or not leg.intersects(blocked)):
             points.append(nxt)
     else:
-        raise ValueError("could not find obstacle-free target paths; lower n_obstacles")
+        raise ParameterError("could not find obstacle-free target paths; lower n_obstacles")
     return [[round(float(x), 4), round(float(y), 4)] for x, y in points]
 
 
@@ -333,7 +338,7 @@ def generate_scenario(config: GeneratorConfig, *, seed: int) -> GeneratedScenari
     True
     """
     if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
-        raise ValueError(f"seed must be an int >= 0, got {seed!r}")
+        raise ParameterError(f"seed must be an int >= 0, got {seed!r}")
     cfg = config
     rng = np.random.default_rng([seed, _GENERATOR_STREAM])
     boxes = _obstacles(cfg, rng)
@@ -378,7 +383,6 @@ def generate_scenario(config: GeneratorConfig, *, seed: int) -> GeneratedScenari
         "sim": {"duration": cfg.duration, "dt": cfg.dt, "plan_dt": cfg.plan_dt,
                 "goal_motion": cfg.goal_motion},
         "view": {"d_opt": cfg.d_opt, "sigma": cfg.sigma},
-        "planner": {"threshold": cfg.threshold, "hysteresis": cfg.hysteresis},
         "controller": {"kind": "kanayama"},
         "robot_defaults": {
             "max_speed": cfg.robot_speed,
@@ -390,8 +394,12 @@ def generate_scenario(config: GeneratorConfig, *, seed: int) -> GeneratedScenari
                    for (x, y), hd in zip(robots, headings, strict=True)],
         "targets": targets,
     }
+    policy: Any = {"kind": "paper", "threshold": cfg.threshold, "hysteresis": cfg.hysteresis}
     if cfg.policy is not None:
-        document["policy"] = cfg.policy
+        given = {"kind": cfg.policy} if isinstance(cfg.policy, str) else dict(cfg.policy)
+        # the generator's threshold and hysteresis are the paper policy's defaults here
+        policy = {**policy, **given} if given.get("kind") == "paper" else given
+    document["policy"] = policy
     if cfg.world:
         document["world"] = {
             "boundary": [[0.0, 0.0], [w, 0.0], [w, h], [0.0, h]],

@@ -29,6 +29,8 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
+from ..errors import ParameterError
+
 __all__ = ["CI_METHODS", "Interval", "mean_ci", "paired_difference"]
 
 CI_METHODS = ("t", "bootstrap")
@@ -86,9 +88,9 @@ class Interval:
 
 def _check(confidence: float, method: str) -> None:
     if not isinstance(confidence, (int, float)) or not 0.0 < confidence < 1.0:
-        raise ValueError(f"confidence must be in (0, 1), got {confidence!r}")
+        raise ParameterError(f"confidence must be in (0, 1), got {confidence!r}")
     if method not in CI_METHODS:
-        raise ValueError(f"method must be one of {CI_METHODS}, got {method!r}")
+        raise ParameterError(f"method must be one of {CI_METHODS}, got {method!r}")
 
 
 def mean_ci(
@@ -128,7 +130,7 @@ def mean_ci(
     >>> mean_ci([1.0, 2.0], method="jackknife")
     Traceback (most recent call last):
     ...
-    ValueError: method must be one of ('t', 'bootstrap'), got 'jackknife'
+    frontview.errors.ParameterError: method must be one of ('t', 'bootstrap'), got 'jackknife'
     """
     _check(confidence, method)
     arr = np.asarray(values, dtype=np.float64).reshape(-1)
@@ -145,7 +147,7 @@ def mean_ci(
         low, high = mean - half, mean + half
     else:
         if not isinstance(n_boot, int) or n_boot < 1:
-            raise ValueError(f"n_boot must be an int >= 1, got {n_boot!r}")
+            raise ParameterError(f"n_boot must be an int >= 1, got {n_boot!r}")
         rng = np.random.default_rng(seed)
         means = arr[rng.integers(0, n, size=(n_boot, n))].mean(axis=1)
         alpha = 0.5 * (1.0 - confidence)
@@ -170,5 +172,5 @@ def paired_difference(a: Any, b: Any, **options: Any) -> Interval:
     x = np.asarray(a, dtype=np.float64).reshape(-1)
     y = np.asarray(b, dtype=np.float64).reshape(-1)
     if x.shape != y.shape:
-        raise ValueError(f"paired values must have the same length, got {x.size} and {y.size}")
+        raise ParameterError(f"paired values must have the same length, got {x.size} and {y.size}")
     return mean_ci(x - y, **options)

@@ -36,6 +36,7 @@ import itertools
 import math
 import multiprocessing
 import os
+import warnings
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -46,7 +47,7 @@ import numpy as np
 from ..errors import ScenarioError
 from ..metrics import LIFETIME_LEVEL, LIFETIME_WINDOW, Metrics, compute_metrics
 from ..scenario import _reader as r
-from ..scenario.build import build_planner, simulate
+from ..scenario.build import build_policy, simulate
 from ..scenario.io import builtin_names, builtin_text, parse_yaml
 from ..scenario.schema import Scenario, parse_scenario
 from .generator import GeneratorConfig, generate_scenario
@@ -55,6 +56,7 @@ from .tables import cell, has_parquet, write_table
 
 __all__ = [
     "METRIC_COLUMNS",
+    "IdenticalRunsWarning",
     "SerialExecutor",
     "SweepResult",
     "SweepSpec",
@@ -113,10 +115,11 @@ def apply_overrides(document: dict[str, Any], overrides: Mapping[str, Any]) -> d
 
     Examples
     --------
-    >>> doc = {"planner": {"threshold": 0.5}, "policy": "paper"}
-    >>> apply_overrides(doc, {"policy.weight": 0.2, "policy": "energy",
-    ...                       "planner.threshold": 0.4})
-    {'planner': {'threshold': 0.4}, 'policy': {'kind': 'energy', 'weight': 0.2}}
+    >>> doc = {"view": {"d_opt": 0.6}, "policy": "nearest"}
+    >>> apply_overrides(doc, {"policy.energy_weight": 0.2, "policy": "paper",
+    ...                       "policy.assignment": "energy", "view.d_opt": 0.5})
+    {'view': {'d_opt': 0.5}, 'policy': {'kind': 'paper', 'energy_weight': 0.2,
+                                         'assignment': 'energy'}}
     """
     for key in sorted(overrides, key=_depth):
         parts = key.split(".")
@@ -268,7 +271,7 @@ class SweepSpec:
     def validate(self) -> None:
         """Build every point's scenario and policy for the first seed, so errors show early."""
         for p in self._points:
-            build_planner(self.scenario_for(p, self.seeds[0]))
+            build_policy(self.scenario_for(p, self.seeds[0]))
 
 
 @dataclass(frozen=True)
@@ -368,6 +371,43 @@ class SweepResult:
         return np.array([math.nan if row[metric] is None else float(row[metric])
                          for row in self.rows if row["point"] == point])
 
+    def identical_points(self) -> list[int]:
+        """Grid points whose seeds all gave the same metrics (none with a single seed).
+
+        Such a point's intervals have zero width: the scenario (with that
+        point's overrides) has no randomness, so more seeds add nothing.
+
+        Examples
+        --------
+        >>> spec = SweepSpec(scenario=parse_yaml(builtin_text("paper-fig4"), file="fig4"),
+        ...                  grid=[{"sim.duration": [1.0]}], seeds=[0, 1], metrics=["coverage"])
+        >>> run_sweep(spec, executor=SerialExecutor(), warn_identical=False).identical_points()
+        [0]
+        """
+        if len(self.spec.seeds) < 2:
+            return []
+        metrics = [m for m in self.spec.metrics if m in self.columns]
+        out = []
+        for i in range(len(self.spec.points())):
+            runs = [row for row in self.rows if row["point"] == i]
+            first = [_comparable(runs[0].get(m)) for m in metrics] if runs else []
+            if len(runs) > 1 and all([_comparable(r.get(m)) for m in metrics] == first
+                                     for r in runs[1:]):
+                out.append(i)
+        return out
+
+    def identical_note(self) -> str | None:
+        """A sentence naming the grid points whose seeds gave identical runs, or None."""
+        same = self.identical_points()
+        if not same:
+            return None
+        points = self.spec.points()
+        names = "; ".join(", ".join(f"{k}={v}" for k, v in points[i].items()) or "the base"
+                          for i in same)
+        return (f"all {len(self.spec.seeds)} seeds gave identical runs for {len(same)} of "
+                f"{len(points)} grid points ({names}): the scenario has no randomness there, "
+                "so the intervals have zero width")
+
     def summary(self, *, confidence: float = 0.95, method: str = "t") -> list[dict[str, Any]]:
         """Per grid point: its values, ``n`` and each metric's mean and interval.
 
@@ -410,12 +450,34 @@ class SweepResult:
         return tuple(paths)
 
 
+class IdenticalRunsWarning(UserWarning):
+    """Every seed of a grid point gave the same run: its confidence intervals have zero width."""
+
+
+def _comparable(value: Any) -> Any:
+    # NaN equal to NaN, so two runs without a depletion compare equal
+    if isinstance(value, float) and math.isnan(value):
+        return "nan"
+    return value
+
+
+def _run_serial(tasks: Sequence[SweepTask], rows: list[dict[str, Any] | None],
+                progress: Callable[[int, int], None] | None) -> None:
+    # one run at a time, reporting after each: SerialExecutor.submit would run every task
+    # before the first result could be reported
+    for done, task in enumerate(tasks, start=1):
+        rows[task.index] = run_task(task)
+        if progress is not None:
+            progress(done, len(tasks))
+
+
 def run_sweep(
     spec: SweepSpec,
     *,
     executor: cf.Executor | None = None,
     max_workers: int | None = None,
     progress: Callable[[int, int], None] | None = None,
+    warn_identical: bool = True,
 ) -> SweepResult:
     """Run every task of ``spec`` on ``executor`` and collect the rows in task order.
 
@@ -432,7 +494,10 @@ def run_sweep(
         Size of the default pool; default the number of CPUs.
     progress : callable, optional
         Called as ``progress(done, total)`` after each finished run (and once
-        with ``done = 0``).
+        with ``done = 0``); with :class:`SerialExecutor` too, run by run.
+    warn_identical : bool, optional
+        Warn (:class:`IdenticalRunsWarning`) when every seed of a grid point
+        gave the same metrics (:meth:`SweepResult.identical_points`).
 
     Returns
     -------
@@ -463,13 +528,16 @@ def run_sweep(
     try:
         if progress is not None:
             progress(0, total)
-        futures = {pool.submit(run_task, t): t.index for t in tasks}
-        done = 0
-        for fut in cf.as_completed(futures):
-            rows[futures[fut]] = fut.result()
-            done += 1
-            if progress is not None:
-                progress(done, total)
+        if isinstance(pool, SerialExecutor):
+            _run_serial(tasks, rows, progress)
+        else:
+            futures = {pool.submit(run_task, t): t.index for t in tasks}
+            done = 0
+            for fut in cf.as_completed(futures):
+                rows[futures[fut]] = fut.result()
+                done += 1
+                if progress is not None:
+                    progress(done, total)
     except BaseException:
         for fut in futures:
             fut.cancel()
@@ -477,7 +545,11 @@ def run_sweep(
     finally:
         if own:
             pool.shutdown(wait=True, cancel_futures=True)
-    return SweepResult(spec=spec, rows=tuple(row for row in rows if row is not None))
+    result = SweepResult(spec=spec, rows=tuple(row for row in rows if row is not None))
+    note = result.identical_note() if warn_identical else None
+    if note is not None:
+        warnings.warn(f"sweep {spec.name}: {note}", IdenticalRunsWarning, stacklevel=2)
+    return result
 
 
 def _seeds(value: Any, ctx: r.Context) -> tuple[int, ...]:

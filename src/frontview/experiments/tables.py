@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from .._io import atomic_path, write_text
+from ..errors import ParameterError
 
 __all__ = ["TABLE_FORMATS", "cell", "has_parquet", "markdown_table", "write_table"]
 
@@ -105,7 +106,9 @@ def write_table(
         with atomic_path(target) as tmp:
             pq.write_table(table, tmp)
     else:
-        raise ValueError(f"table format must be one of {TABLE_FORMATS} (by suffix), got {path!s}")
+        raise ParameterError(
+            f"table format must be one of {TABLE_FORMATS} (by suffix), got {path!s}"
+        )
     return target
 
 

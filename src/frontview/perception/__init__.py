@@ -21,14 +21,7 @@ removes that assumption.
 from __future__ import annotations
 
 from .association import Association, associate, default_gate, mahalanobis2
-from .base import (
-    LOCALIZERS,
-    TARGET_ESTIMATORS,
-    LocalizerBase,
-    TargetEstimatorBase,
-    make_localizer,
-    make_target_estimator,
-)
+from .base import LOCALIZERS, TARGET_ESTIMATORS, LocalizerBase, TargetEstimatorBase
 from .dead_reckoning import DeadReckoning, OdometryModel, body_increments, integrate
 from .estimator import EstimateStep, PerfectTargets, TargetEstimator, TrackerParams
 from .faults import (
@@ -49,6 +42,7 @@ from .ranging import (
     ping_schedule,
     speed_of_sound,
 )
+from .registry import make_localizer, make_target_estimator
 from .sensor import Detections, TargetSensor, observe_targets
 
 __all__ = [

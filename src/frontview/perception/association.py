@@ -32,10 +32,10 @@ from typing import Any
 import numpy as np
 from scipy.sparse import csr_array
 from scipy.sparse.csgraph import min_weight_full_bipartite_matching
-from scipy.stats import chi2
 
+from .._stats import chi2_ppf
 from .._validate import FloatArray, as_matrix
-from ..errors import InputShapeError
+from ..errors import InputShapeError, ParameterError
 
 __all__ = ["Association", "associate", "default_gate", "mahalanobis2"]
 
@@ -49,8 +49,8 @@ def default_gate(probability: float = 0.999) -> float:
     13.816
     """
     if not 0.0 < probability < 1.0:
-        raise ValueError(f"probability must be in (0, 1), got {probability!r}")
-    return float(chi2.ppf(probability, 2))
+        raise ParameterError(f"probability must be in (0, 1), got {probability!r}")
+    return float(chi2_ppf(probability, 2))
 
 
 @dataclass(frozen=True, repr=False)
@@ -145,7 +145,7 @@ def associate(
     """
     g = default_gate() if gate is None else gate
     if not isinstance(g, (int, float)) or not math.isfinite(g) or g <= 0:
-        raise ValueError(f"gate must be > 0, got {gate!r}")
+        raise ParameterError(f"gate must be > 0, got {gate!r}")
     pred = as_matrix(predicted, "predicted", 2)
     det = as_matrix(detections, "detections", 2)
     n, k = det.shape[0], pred.shape[0]

@@ -15,13 +15,13 @@ name.
 
 from __future__ import annotations
 
-import difflib
 from abc import ABC, abstractmethod
 from collections.abc import Callable
 from typing import Any, ClassVar, TypeVar
 
 import numpy as np
 
+from .._registry import Registry
 from .._validate import FloatArray
 
 __all__ = [
@@ -29,8 +29,6 @@ __all__ = [
     "TARGET_ESTIMATORS",
     "LocalizerBase",
     "TargetEstimatorBase",
-    "make_localizer",
-    "make_target_estimator",
     "register_localizer",
     "register_target_estimator",
 ]
@@ -83,19 +81,19 @@ class LocalizerBase(ABC):
         """Forget all state."""
 
 
-TARGET_ESTIMATORS: dict[str, type[TargetEstimatorBase]] = {}
-LOCALIZERS: dict[str, type[LocalizerBase]] = {}
+TARGET_ESTIMATORS: Registry[TargetEstimatorBase] = Registry("target estimator")
+"""Registered target estimators by name (``perfect``, ``kalman``)."""
+
+LOCALIZERS: Registry[LocalizerBase] = Registry("localizer")
+"""Registered robot localizers by name (``perfect``, ``beacon``)."""
 
 _T = TypeVar("_T", bound=type)
 
 
-def _register(table: dict[str, Any], name: str) -> Callable[[_T], _T]:
+def _register(registry: Registry[Any], name: str) -> Callable[[_T], _T]:
     def deco(cls: _T) -> _T:
-        if name in table and table[name] is not cls:
-            raise ValueError(f"{name!r} is already registered to {table[name].__name__}")
-        table[name] = cls
         cls.name = name  # type: ignore[attr-defined]
-        return cls
+        return registry.register(cls)
 
     return deco
 
@@ -108,42 +106,3 @@ def register_target_estimator(name: str) -> Callable[[_T], _T]:
 def register_localizer(name: str) -> Callable[[_T], _T]:
     """Class decorator: register a :class:`LocalizerBase` under ``name``."""
     return _register(LOCALIZERS, name)
-
-
-def _lookup(table: dict[str, Any], kind: str, name: str) -> Any:
-    # importing the implementations fills the tables
-    from . import estimator, localizer  # noqa: F401
-
-    if name not in table:
-        near = difflib.get_close_matches(str(name), table, n=1)
-        hint = f"; did you mean {near[0]!r}?" if near else ""
-        raise ValueError(f"unknown {kind} {name!r}: choose one of {sorted(table)}{hint}")
-    return table[name]
-
-
-def make_target_estimator(name: str, **kwargs: Any) -> TargetEstimatorBase:
-    """Build the target estimator registered as ``name`` (``"perfect"``, ``"kalman"``).
-
-    Examples
-    --------
-    >>> make_target_estimator("perfect").name
-    'perfect'
-    >>> make_target_estimator("kalmann")  # doctest: +ELLIPSIS
-    Traceback (most recent call last):
-    ...
-    ValueError: unknown target estimator 'kalmann': ...; did you mean 'kalman'?
-    """
-    cls = _lookup(TARGET_ESTIMATORS, "target estimator", name)
-    return cls(**kwargs)
-
-
-def make_localizer(name: str, **kwargs: Any) -> LocalizerBase:
-    """Build the localizer registered as ``name`` (``"perfect"``, ``"beacon"``).
-
-    Examples
-    --------
-    >>> make_localizer("beacon", beacons=[[0.0, 0.0], [3.0, 0.0]]).name
-    'beacon'
-    """
-    cls = _lookup(LOCALIZERS, "localizer", name)
-    return cls(**kwargs)

@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from .._validate import FloatArray, as_matrix, finite, non_negative
-from ..errors import InputShapeError
+from ..errors import InputShapeError, ParameterError
 
 __all__ = ["DeadReckoning", "OdometryModel", "body_increments", "integrate", "wrap_angle"]
 
@@ -123,7 +123,7 @@ class OdometryModel:
     >>> OdometryModel(slip_sigma=-1.0)
     Traceback (most recent call last):
     ...
-    ValueError: OdometryModel.slip_sigma must be >= 0, got -1.0
+    frontview.errors.ParameterError: OdometryModel.slip_sigma must be >= 0, got -1.0
     """
 
     slip_bias: float = 0.02
@@ -136,7 +136,7 @@ class OdometryModel:
             non_negative("OdometryModel", name, getattr(self, name))
         finite("OdometryModel", "slip_bias", self.slip_bias)
         if self.slip_bias <= -1.0:
-            raise ValueError(f"OdometryModel.slip_bias must be > -1, got {self.slip_bias!r}")
+            raise ParameterError(f"OdometryModel.slip_bias must be > -1, got {self.slip_bias!r}")
 
     def variance(self, ds: Any, dtheta: Any) -> tuple[FloatArray, FloatArray]:
         """Variances of the measured travel and turn for true increments ``ds, dtheta``."""
@@ -206,7 +206,9 @@ class DeadReckoning:
         ps = np.broadcast_to(np.asarray(position_sigma, dtype=float), (m,))
         hs = np.broadcast_to(np.asarray(heading_sigma, dtype=float), (m,))
         if np.any(ps < 0) or np.any(hs < 0) or not np.all(np.isfinite(ps + hs)):
-            raise ValueError("DeadReckoning position_sigma and heading_sigma must be finite, >= 0")
+            raise ParameterError(
+                "DeadReckoning position_sigma and heading_sigma must be finite, >= 0"
+            )
         self.covariance[:, 0, 0] = self.covariance[:, 1, 1] = ps**2
         self.covariance[:, 2, 2] = hs**2
 

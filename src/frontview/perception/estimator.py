@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 
 from .._validate import FloatArray, as_matrix, non_negative, positive
-from ..errors import InputShapeError
+from ..errors import InputShapeError, ParameterError, ParameterTypeError
 from .association import associate, default_gate
 from .base import TargetEstimatorBase, register_target_estimator
 from .dead_reckoning import wrap_angle
@@ -82,7 +82,7 @@ class TrackerParams:
     >>> TrackerParams(lead_time=-1.0)
     Traceback (most recent call last):
     ...
-    ValueError: TrackerParams.lead_time must be >= 0, got -1.0
+    frontview.errors.ParameterError: TrackerParams.lead_time must be >= 0, got -1.0
     """
 
     accel_sigma: float = 0.5
@@ -103,7 +103,7 @@ class TrackerParams:
             positive("TrackerParams", name, getattr(self, name))
         gp = self.gate_probability
         if not isinstance(gp, float) or not 0.0 < gp < 1.0:
-            raise ValueError(f"TrackerParams.gate_probability must be in (0, 1), got {gp!r}")
+            raise ParameterError(f"TrackerParams.gate_probability must be in (0, 1), got {gp!r}")
         non_negative("TrackerParams", "min_speed", self.min_speed)
         non_negative("TrackerParams", "lead_time", self.lead_time)
 
@@ -179,9 +179,9 @@ class TargetEstimator(TargetEstimatorBase):
         self.sensor = TargetSensor() if sensor is None else sensor
         self.tracker = TrackerParams() if tracker is None else tracker
         if not isinstance(self.sensor, TargetSensor):
-            raise TypeError(f"sensor must be a TargetSensor, got {self.sensor!r}")
+            raise ParameterTypeError(f"sensor must be a TargetSensor, got {self.sensor!r}")
         if not isinstance(self.tracker, TrackerParams):
-            raise TypeError(f"tracker must be TrackerParams, got {self.tracker!r}")
+            raise ParameterTypeError(f"tracker must be TrackerParams, got {self.tracker!r}")
         self._gate = default_gate(self.tracker.gate_probability)
         self._robots: FloatArray | None = None
         self._believed: FloatArray | None = None
@@ -216,7 +216,7 @@ class TargetEstimator(TargetEstimatorBase):
                     f"pose_sigma must be a float or shape ({rob.shape[0]},), got shape {ps.shape}"
                 ) from exc
             if not np.all(np.isfinite(ps)) or np.any(ps < 0):
-                raise ValueError(f"pose_sigma must be finite and >= 0, got {pose_sigma!r}")
+                raise ParameterError(f"pose_sigma must be finite and >= 0, got {pose_sigma!r}")
             self._pose_var = ps**2
         bel = None if believed is None else as_matrix(
             believed, "believed", 3, min_width=True)[:, :3].copy()
@@ -248,9 +248,9 @@ class TargetEstimator(TargetEstimatorBase):
         """
         tgt = as_matrix(true_targets, "true_targets", 3)
         if not math.isfinite(t):
-            raise ValueError(f"t must be finite, got {t!r}")
+            raise ParameterError(f"t must be finite, got {t!r}")
         if t < self._time:
-            raise ValueError(f"t must not decrease: got {t!r} after {self._time!r}")
+            raise ParameterError(f"t must not decrease: got {t!r} after {self._time!r}")
         tp = self.tracker
         if self.n_tracks == 0:
             self._birth(tgt, rng)

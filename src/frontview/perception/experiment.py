@@ -31,6 +31,7 @@ from typing import Any
 import numpy as np
 
 from .._validate import FloatArray, positive
+from ..errors import ParameterError
 from ..rng import make_rng
 from .dead_reckoning import OdometryModel, wrap_angle
 from .faults import DetectionRates, FaultDetector, FaultGenerator
@@ -44,7 +45,7 @@ PIPELINES = ("clean", "naive", "tolerant", "clean_tolerant")
 
 def _count(owner: str, name: str, value: Any, low: int) -> None:
     if not isinstance(value, int) or isinstance(value, bool) or value < low:
-        raise ValueError(f"{owner}.{name} must be an int >= {low}, got {value!r}")
+        raise ParameterError(f"{owner}.{name} must be an int >= {low}, got {value!r}")
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -46,10 +46,10 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from scipy.stats import chi2
 
+from .._stats import chi2_ppf
 from .._validate import FloatArray, as_points, non_negative, positive
-from ..errors import InputShapeError
+from ..errors import InputShapeError, ParameterError, ParameterTypeError
 from .localization import LocalizationResult, Start, maximum_likelihood_position
 
 __all__ = [
@@ -64,7 +64,7 @@ __all__ = [
 
 def _probability(owner: str, name: str, value: float) -> None:
     if not isinstance(value, (int, float)) or isinstance(value, bool) or not (0.0 <= value <= 1.0):
-        raise ValueError(f"{owner}.{name} must be in [0, 1], got {value!r}")
+        raise ParameterError(f"{owner}.{name} must be in [0, 1], got {value!r}")
 
 
 def _interval(owner: str, name: str, value: Any) -> None:
@@ -74,7 +74,7 @@ def _interval(owner: str, name: str, value: Any) -> None:
         and 0.0 <= value[0] <= value[1]
     )
     if not ok:
-        raise ValueError(f"{owner}.{name} must be a tuple (low, high) with 0 <= low <= high, "
+        raise ParameterError(f"{owner}.{name} must be a tuple (low, high) with 0 <= low <= high, "
                          f"got {value!r}")
 
 
@@ -107,7 +107,7 @@ class FaultGenerator:
     >>> FaultGenerator(multipath_prob=1.5)
     Traceback (most recent call last):
     ...
-    ValueError: FaultGenerator.multipath_prob must be in [0, 1], got 1.5
+    frontview.errors.ParameterError: FaultGenerator.multipath_prob must be in [0, 1], got 1.5
     """
 
     multipath_prob: float = 0.0
@@ -166,7 +166,7 @@ class FaultDetector:
     >>> FaultDetector(alpha=0.0)
     Traceback (most recent call last):
     ...
-    ValueError: FaultDetector.alpha must be in (0, 1), got 0.0
+    frontview.errors.ParameterError: FaultDetector.alpha must be in (0, 1), got 0.0
     """
 
     alpha: float = 0.01
@@ -180,30 +180,34 @@ class FaultDetector:
 
     def __post_init__(self) -> None:
         if not isinstance(self.alpha, float) or not (0.0 < self.alpha < 1.0):
-            raise ValueError(f"FaultDetector.alpha must be in (0, 1), got {self.alpha!r}")
+            raise ParameterError(f"FaultDetector.alpha must be in (0, 1), got {self.alpha!r}")
         mrf = self.max_range_faults
         if mrf is not None and (not isinstance(mrf, int) or isinstance(mrf, bool) or mrf < 0):
-            raise ValueError(f"FaultDetector.max_range_faults must be an int >= 0, got {mrf!r}")
+            raise ParameterError(f"FaultDetector.max_range_faults must be an int >= 0, got {mrf!r}")
         if not isinstance(self.dead_reckoning, bool):
-            raise TypeError(
+            raise ParameterTypeError(
                 f"FaultDetector.dead_reckoning must be a bool, got {self.dead_reckoning!r}"
             )
         if self.start not in ("multistart", "dead-reckoning"):
-            raise ValueError(
+            raise ParameterError(
                 f"FaultDetector.start must be 'multistart' or 'dead-reckoning', got {self.start!r}"
             )
         if not isinstance(self.n_refine, int) or self.n_refine < 1:
-            raise ValueError(f"FaultDetector.n_refine must be an int >= 1, got {self.n_refine!r}")
+            raise ParameterError(
+                f"FaultDetector.n_refine must be an int >= 1, got {self.n_refine!r}"
+            )
         if self.penalty is not None:
             positive("FaultDetector", "penalty", self.penalty)
         non_negative("FaultDetector", "dead_reckoning_gate", self.dead_reckoning_gate)
         if not isinstance(self.one_sided, bool):
-            raise TypeError(f"FaultDetector.one_sided must be a bool, got {self.one_sided!r}")
+            raise ParameterTypeError(
+                f"FaultDetector.one_sided must be a bool, got {self.one_sided!r}"
+            )
 
     @property
     def exclusion_penalty(self) -> float:
         """Cost added per excluded residual when ranking hypotheses (see ``penalty``)."""
-        return float(chi2.ppf(1.0 - self.alpha, 1)) if self.penalty is None else self.penalty
+        return float(chi2_ppf(1.0 - self.alpha, 1)) if self.penalty is None else self.penalty
 
     def hypotheses(self, n_beacons: int) -> tuple[np.ndarray, np.ndarray]:
         """The hypothesis table; row 0 is "no fault".
@@ -345,7 +349,7 @@ def fault_tolerant_position(
     ok = ok & np.isfinite(rng_arr)
     sig = np.broadcast_to(as_points(guess_sigma, "guess_sigma", 2), (n, 2))
     if np.any(sig <= 0):
-        raise ValueError("guess_sigma must be > 0")
+        raise ParameterError("guess_sigma must be > 0")
     bcn = as_points(beacons, "beacons", 2)
     if bcn.shape not in ((nb, 2), (n, nb, 2)):
         raise InputShapeError(f"beacons must have shape ({nb}, 2) or ({n}, {nb}, 2), "

@@ -38,10 +38,10 @@ from dataclasses import dataclass
 from typing import Any, Literal
 
 import numpy as np
-from scipy.stats import chi2
 
+from .._stats import chi2_sf
 from .._validate import FloatArray, as_points
-from ..errors import InputShapeError
+from ..errors import InputShapeError, ParameterError
 
 __all__ = ["LocalizationResult", "eq6_cost", "maximum_likelihood_position"]
 
@@ -219,10 +219,10 @@ def _prior_information(
     """Prior information matrices as ``(..., 3)`` components (xx, xy, yy)."""
     if prior_information is None:
         if guess_sigma is None:
-            raise ValueError("guess_sigma is required unless prior_information is given")
+            raise ParameterError("guess_sigma is required unless prior_information is given")
         sig = np.broadcast_to(as_points(guess_sigma, "guess_sigma", 2), (*batch, 2))
         if np.any(sig <= 0):
-            raise ValueError("guess_sigma must be > 0")
+            raise ParameterError("guess_sigma must be > 0")
         inv = 1.0 / sig**2
         return np.stack([inv[..., 0], np.zeros(batch), inv[..., 1]], axis=-1)
     lam = np.asarray(prior_information, dtype=float)
@@ -235,7 +235,7 @@ def _prior_information(
     xx, xy, yx, yy = lam[..., 0, 0], lam[..., 0, 1], lam[..., 1, 0], lam[..., 1, 1]
     psd = (xx >= 0) & (yy >= 0) & (xx * yy - xy * xy >= -1e-9 * (xx + yy) ** 2)
     if not np.all(np.isfinite(lam)) or not np.allclose(xy, yx) or not np.all(psd):
-        raise ValueError("prior_information must be finite, symmetric, positive semi-definite")
+        raise ParameterError("prior_information must be finite, symmetric, positive semi-definite")
     return np.stack([xx, xy, yy], axis=-1)
 
 
@@ -265,7 +265,7 @@ def _broadcast_inputs(
     ok = ok & np.isfinite(rng_arr)
     sb = np.broadcast_to(np.asarray(range_sigma, dtype=float), rng_arr.shape)
     if np.any(ok & ~(sb > 0)) or not np.all(np.isfinite(sb[ok])):
-        raise ValueError(f"range_sigma must be finite and > 0, got {range_sigma!r}")
+        raise ParameterError(f"range_sigma must be finite and > 0, got {range_sigma!r}")
     usep = (
         np.ones(batch, dtype=bool) if use_prior is None
         else np.broadcast_to(np.asarray(use_prior, dtype=bool), batch)
@@ -420,13 +420,13 @@ def maximum_likelihood_position(
     (3, True)
     """
     if start not in ("multistart", "dead-reckoning"):
-        raise ValueError(f"start must be 'multistart' or 'dead-reckoning', got {start!r}")
+        raise ParameterError(f"start must be 'multistart' or 'dead-reckoning', got {start!r}")
     if not isinstance(n_refine, int) or isinstance(n_refine, bool) or n_refine < 1:
-        raise ValueError(f"n_refine must be an int >= 1, got {n_refine!r}")
+        raise ParameterError(f"n_refine must be an int >= 1, got {n_refine!r}")
     if not (isinstance(max_iter, int) and max_iter >= 1):
-        raise ValueError(f"max_iter must be an int >= 1, got {max_iter!r}")
+        raise ParameterError(f"max_iter must be an int >= 1, got {max_iter!r}")
     if not (math.isfinite(xtol) and xtol > 0):
-        raise ValueError(f"xtol must be > 0, got {xtol!r}")
+        raise ParameterError(f"xtol must be > 0, got {xtol!r}")
     batch, nb, pb, used, usep = _broadcast_inputs(
         guess, guess_sigma, beacons, ranges, range_sigma, valid, use_prior, prior_information
     )
@@ -479,7 +479,7 @@ def _summarise(
     with np.errstate(divide="ignore", invalid="ignore"):
         cov = np.stack([ayy, -axy, -axy, axx], axis=-1).reshape(-1, 2, 2) / det[:, None, None]
     cov = np.where(determined[:, None, None], cov, np.nan)
-    p_value = np.where(dof >= 1, chi2.sf(cost, np.maximum(dof, 1)), 1.0)
+    p_value = np.where(dof >= 1, chi2_sf(cost, np.maximum(dof, 1)), 1.0)
     p_value = np.where(determined, p_value, np.nan)
     dist = np.hypot(px[:, None] - pb.bx, py[:, None] - pb.by)
     range_res = np.where(used, (dist - pb.r) * pb.w, np.nan)

@@ -40,7 +40,7 @@ from typing import Any
 import numpy as np
 
 from .._validate import FloatArray, as_matrix, non_negative, positive
-from ..errors import InputShapeError
+from ..errors import InputShapeError, ParameterError, ParameterTypeError
 from .base import LocalizerBase, register_localizer
 from .dead_reckoning import DeadReckoning, OdometryModel, body_increments, wrap_angle
 from .faults import (
@@ -92,7 +92,7 @@ class LocalizerParams:
     >>> LocalizerParams(heading_gain=2.0)
     Traceback (most recent call last):
     ...
-    ValueError: LocalizerParams.heading_gain must be in [0, 1], got 2.0
+    frontview.errors.ParameterError: LocalizerParams.heading_gain must be in [0, 1], got 2.0
     """
 
     ranging: RangingModel = field(default_factory=RangingModel)
@@ -111,13 +111,13 @@ class LocalizerParams:
             ("ranging", RangingModel), ("odometry", OdometryModel), ("faults", FaultGenerator)
         ):
             if not isinstance(getattr(self, name), kind):
-                raise TypeError(f"LocalizerParams.{name} must be a {kind.__name__}, "
+                raise ParameterTypeError(f"LocalizerParams.{name} must be a {kind.__name__}, "
                                 f"got {getattr(self, name)!r}")
         if self.detector is not None and not isinstance(self.detector, FaultDetector):
-            raise TypeError(f"LocalizerParams.detector must be a FaultDetector or None, "
+            raise ParameterTypeError(f"LocalizerParams.detector must be a FaultDetector or None, "
                             f"got {self.detector!r}")
         if self.start not in ("multistart", "dead-reckoning"):
-            raise ValueError(f"LocalizerParams.start must be 'multistart' or 'dead-reckoning', "
+            raise ParameterError(f"LocalizerParams.start must be 'multistart' or 'dead-reckoning', "
                              f"got {self.start!r}")
         if self.fix_interval is not None:
             positive("LocalizerParams", "fix_interval", self.fix_interval)
@@ -126,7 +126,7 @@ class LocalizerParams:
         positive("LocalizerParams", "heading_baseline", self.heading_baseline)
         g = self.heading_gain
         if not isinstance(g, (int, float)) or isinstance(g, bool) or not 0.0 <= g <= 1.0:
-            raise ValueError(f"LocalizerParams.heading_gain must be in [0, 1], got {g!r}")
+            raise ParameterError(f"LocalizerParams.heading_gain must be in [0, 1], got {g!r}")
 
 
 @dataclass(frozen=True, repr=False)
@@ -207,7 +207,7 @@ class RobotLocalizer(LocalizerBase):
     def __init__(self, beacons: Any, params: LocalizerParams | None = None) -> None:
         self.params = LocalizerParams() if params is None else params
         if not isinstance(self.params, LocalizerParams):
-            raise TypeError(f"params must be LocalizerParams, got {self.params!r}")
+            raise ParameterTypeError(f"params must be LocalizerParams, got {self.params!r}")
         self.set_beacons(beacons)
         self.reset()
 
@@ -255,9 +255,9 @@ class RobotLocalizer(LocalizerBase):
         """
         poses = as_matrix(true_poses, "true_poses", 3, min_width=True)[:, :3]
         if not math.isfinite(t):
-            raise ValueError(f"t must be finite, got {t!r}")
+            raise ParameterError(f"t must be finite, got {t!r}")
         if t < self._time:
-            raise ValueError(f"t must not decrease: got {t!r} after {self._time!r}")
+            raise ParameterError(f"t must not decrease: got {t!r} after {self._time!r}")
         p = self.params
         if self._dr is None or self._true is None:
             self._start(poses, rng)

@@ -36,7 +36,7 @@ from typing import Any
 import numpy as np
 
 from .._validate import FloatArray, as_matrix, finite, non_negative, positive
-from ..errors import InputShapeError
+from ..errors import InputShapeError, ParameterError
 
 __all__ = [
     "PingSchedule",
@@ -62,7 +62,7 @@ def speed_of_sound(temperature: Any) -> float | FloatArray:
     """
     temp = np.asarray(temperature, dtype=float)
     if not np.all(np.isfinite(temp)) or np.any(temp <= _ABSOLUTE_ZERO_C):
-        raise ValueError(f"temperature must be finite and above -273.15 C, got {temperature!r}")
+        raise ParameterError(f"temperature must be finite and above -273.15 C, got {temperature!r}")
     out = 331.3 * np.sqrt(1.0 + temp / 273.15)
     return float(out) if out.ndim == 0 else out
 
@@ -98,7 +98,7 @@ class RangingModel:
     >>> RangingModel(n_pings=0)
     Traceback (most recent call last):
     ...
-    ValueError: RangingModel.n_pings must be an int >= 1, got 0
+    frontview.errors.ParameterError: RangingModel.n_pings must be an int >= 1, got 0
     """
 
     temperature: float = 20.0
@@ -115,10 +115,10 @@ class RangingModel:
                 continue
             finite("RangingModel", name, value)
             if value <= _ABSOLUTE_ZERO_C:
-                raise ValueError(f"RangingModel.{name} must be above -273.15 C, got {value!r}")
+                raise ParameterError(f"RangingModel.{name} must be above -273.15 C, got {value!r}")
         positive("RangingModel", "tof_sigma", self.tof_sigma)
         if not isinstance(self.n_pings, int) or isinstance(self.n_pings, bool) or self.n_pings < 1:
-            raise ValueError(f"RangingModel.n_pings must be an int >= 1, got {self.n_pings!r}")
+            raise ParameterError(f"RangingModel.n_pings must be an int >= 1, got {self.n_pings!r}")
         positive("RangingModel", "max_range", self.max_range)
         non_negative("RangingModel", "guard_time", self.guard_time)
 
@@ -224,7 +224,7 @@ def measure_ranges(
         if ex.shape != (m, b):
             raise InputShapeError(f"excess must have shape ({m}, {b}), got shape {ex.shape}")
         if not np.all(np.isfinite(ex)) or np.any(ex < 0):
-            raise ValueError("excess must be finite and >= 0")
+            raise ParameterError("excess must be finite and >= 0")
     diff = lis[:, None, :] - bcn[None, :, :]
     dist = np.hypot(diff[..., 0], diff[..., 1])
     path = dist + ex
@@ -280,13 +280,13 @@ class PingSchedule:
         short = np.flatnonzero(gaps < self.listen - 1e-12)
         if short.size:
             s = int(short[0])
-            raise ValueError(
+            raise ParameterError(
                 f"PingSchedule: ping {s + 1} (beacon {int(beacon[s + 1])}) starts "
                 f"{gaps[s]:.6g} s after ping {s} (beacon {int(beacon[s])}), inside its "
                 f"{self.listen:.6g} s listening window: the pulses would interfere"
             )
         if start[-1] + self.listen > self.cycle + 1e-12:
-            raise ValueError(
+            raise ParameterError(
                 f"PingSchedule.cycle must cover the last listening window "
                 f"({start[-1] + self.listen:.6g} s), got {self.cycle!r}"
             )
@@ -319,7 +319,7 @@ def ping_schedule(n_beacons: int, model: RangingModel) -> PingSchedule:
     0.2935
     """
     if not isinstance(n_beacons, int) or isinstance(n_beacons, bool) or n_beacons < 1:
-        raise ValueError(f"n_beacons must be an int >= 1, got {n_beacons!r}")
+        raise ParameterError(f"n_beacons must be an int >= 1, got {n_beacons!r}")
     beacon = np.repeat(np.arange(n_beacons), model.n_pings)
     start = np.arange(beacon.size, dtype=np.float64) * model.listen_time
     return PingSchedule(

@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from .._validate import FloatArray, as_matrix, non_negative, positive
-from ..errors import InputShapeError
+from ..errors import InputShapeError, ParameterError
 from .dead_reckoning import wrap_angle
 
 __all__ = ["Detections", "TargetSensor", "observe_targets"]
@@ -65,7 +65,7 @@ class TargetSensor:
     >>> TargetSensor(detection_prob=0.0)
     Traceback (most recent call last):
     ...
-    ValueError: TargetSensor.detection_prob must be in (0, 1], got 0.0
+    frontview.errors.ParameterError: TargetSensor.detection_prob must be in (0, 1], got 0.0
     """
 
     position_sigma: float = 0.03
@@ -83,19 +83,19 @@ class TargetSensor:
         positive("TargetSensor", "facing_sigma", self.facing_sigma)
         dp = self.detection_prob
         if not isinstance(dp, (int, float)) or isinstance(dp, bool) or not 0.0 < dp <= 1.0:
-            raise ValueError(f"TargetSensor.detection_prob must be in (0, 1], got {dp!r}")
+            raise ParameterError(f"TargetSensor.detection_prob must be in (0, 1], got {dp!r}")
         fp = self.facing_prob
         if not isinstance(fp, (int, float)) or isinstance(fp, bool) or not 0.0 <= fp <= 1.0:
-            raise ValueError(f"TargetSensor.facing_prob must be in [0, 1], got {fp!r}")
+            raise ParameterError(f"TargetSensor.facing_prob must be in [0, 1], got {fp!r}")
         if self.max_range is not None:
             positive("TargetSensor", "max_range", self.max_range)
         if self.fov is not None:
             positive("TargetSensor", "fov", self.fov)
             if self.fov > 2.0 * math.pi + 1e-12:
-                raise ValueError(f"TargetSensor.fov must be in (0, 2*pi], got {self.fov!r}")
+                raise ParameterError(f"TargetSensor.fov must be in (0, 2*pi], got {self.fov!r}")
         non_negative("TargetSensor", "clutter_rate", self.clutter_rate)
         if self.clutter_rate > 0 and self.max_range is None:
-            raise ValueError(
+            raise ParameterError(
                 f"TargetSensor.clutter_rate must be 0 when max_range is None, "
                 f"got {self.clutter_rate!r}"
             )
@@ -239,7 +239,7 @@ def _clutter(
 ) -> tuple[FloatArray, np.ndarray]:
     """False detections uniform over each robot's sensed sector (believed frame)."""
     if sensor.max_range is None:
-        raise ValueError("clutter needs a finite TargetSensor.max_range")
+        raise ParameterError("clutter needs a finite TargetSensor.max_range")
     counts = rng.poisson(sensor.clutter_rate, rob.shape[0])
     sens = np.repeat(np.arange(rob.shape[0]), counts)
     n = sens.size

@@ -1,13 +1,15 @@
 """Team policies behind one interface: the paper's scheduler and the baselines it is compared to.
 
 Every policy has ``plan(robots, targets, *, available, energy_used, previous)
--> Plan`` (:class:`Policy`), so the simulator runs any of them; they are built
+-> Plan`` (:class:`Policy`), so the simulation runs any of them; they are built
 by name from a :class:`PolicyContext` (:func:`make_policy`), the names a
-scenario's ``policy:`` key and ``frontview compare --policies`` use:
+scenario's ``policy:`` key and ``frontview compare --policies`` use. Every
+policy gets the world through its context and places only at free points
+that see their targets:
 
-* ``"paper"``: the paper's scheduler (Section IV.B), closest free robot;
-* ``"energy"``: the same with the energy-aware assignment rule;
-* ``"hungarian"``: the same with minimum total travel;
+* ``"paper"``: the paper's scheduler (Section IV.B), with its step-3
+  ``assignment`` rule as an option (``greedy``: closest free robot, the
+  paper's; ``hungarian``; ``energy``);
 * ``"nearest"``: nearest free camera per target, no grouping;
 * ``"static"``: cameras on stations planned offline, only panning
   (Matsuyama et al.'s setting);
@@ -23,18 +25,18 @@ array([0])
 
 from __future__ import annotations
 
-from . import acmommt, energy, hungarian, nearest, paper, static
+from . import acmommt, nearest, paper, static
 from .acmommt import AcmommtOptions, AcmommtPolicy, ForceProfile, robot_force, target_force
-from .base import NoOptions, Policy, TeamPlan, front_positions, plan_from_observer
+from .base import Policy, TeamPlan, front_positions, plan_from_observer
 from .context import PolicyContext
-from .energy import EnergyOptions
-from .nearest import NearestPolicy
+from .nearest import NearestOptions, NearestPolicy
+from .paper import PaperOptions, PaperPolicy
 from .registry import (
     POLICIES,
     PolicyChoice,
-    PolicyEntry,
-    get_policy,
+    make_options,
     make_policy,
+    parse_policy_spec,
     policy_names,
     register_policy,
 )
@@ -50,21 +52,22 @@ __all__ = [
     "POLICIES",
     "AcmommtOptions",
     "AcmommtPolicy",
-    "EnergyOptions",
     "ForceProfile",
+    "NearestOptions",
     "NearestPolicy",
-    "NoOptions",
+    "PaperOptions",
+    "PaperPolicy",
     "Policy",
     "PolicyChoice",
     "PolicyContext",
-    "PolicyEntry",
     "StaticLayout",
     "StaticOptions",
     "StaticPolicy",
     "TeamPlan",
     "front_positions",
-    "get_policy",
+    "make_options",
     "make_policy",
+    "parse_policy_spec",
     "plan_from_observer",
     "policy_names",
     "predict_target_poses",
@@ -74,4 +77,4 @@ __all__ = [
     "target_force",
 ]
 
-del acmommt, energy, hungarian, nearest, paper, static
+del acmommt, nearest, paper, static

@@ -45,7 +45,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass, field
-from typing import Any, NamedTuple
+from typing import Any, ClassVar, NamedTuple
 
 import numpy as np
 
@@ -61,7 +61,6 @@ __all__ = [
     "AcmommtOptions",
     "AcmommtPolicy",
     "ForceProfile",
-    "build_acmommt",
     "robot_force",
     "target_force",
 ]
@@ -111,6 +110,7 @@ def robot_force(distance: Any, profile: ForceProfile) -> FloatArray:
     return np.interp(distance, xp, [-1.0, -1.0, 0.0], right=0.0)
 
 
+@register_policy
 @dataclass(frozen=True, kw_only=True)
 class AcmommtPolicy:
     """A-CMOMMT force-vector control (see the module docstring for each parameter).
@@ -148,6 +148,11 @@ class AcmommtPolicy:
     frontview.errors.PlanningError: AcmommtPolicy needs 0 < too_close < ..., got 2, 0.84, 1.11, 2.22
     """
 
+    name: ClassVar[str] = "acmommt"
+    summary: ClassVar[str] = ("A-CMOMMT (Parker 2002): weighted force vectors to targets, "
+                              "away from teammates")
+    Options: ClassVar[type]  # AcmommtOptions, below
+
     spec: ViewSpec
     too_close: float | None = None
     full_attraction: float | None = None
@@ -157,7 +162,20 @@ class AcmommtPolicy:
     repulse_zero: float | None = None
     shared_weight: float = 0.5
     step: float | None = None
+    context: PolicyContext | None = field(default=None, repr=False, compare=False)
     profile: ForceProfile = field(init=False, repr=False, compare=False)
+
+    @classmethod
+    def from_context(cls, context: PolicyContext, options: Any) -> AcmommtPolicy:
+        """The policy for ``context`` (goals kept to free points of its world).
+
+        Examples
+        --------
+        >>> AcmommtPolicy.from_context(PolicyContext(spec=ViewSpec(0.6, 0.12)),
+        ...                            AcmommtOptions()).profile.sensing_range
+        1.11
+        """
+        return cls(spec=context.spec, context=context, **asdict(options))
 
     def __post_init__(self) -> None:
         spec = self.spec
@@ -237,8 +255,15 @@ class AcmommtPolicy:
         moving = norm > 1e-9
         goals = pos.copy()
         goals[moving] += self.profile.step * force[moving] / norm[moving, None]
-        value = np.asarray(evaluate(pos[:, None, :], tgt[None, :, :], self.spec),
-                           dtype=np.float64).reshape(senses.shape)
+        ctx = self.context
+        if ctx is not None and ctx.world is not None:  # a force never pushes into a wall
+            goals = ctx.free(goals)
+            value = np.asarray(ctx.evaluate(pos[:, None, :], tgt[None, :, :]),
+                               dtype=np.float64).reshape(senses.shape)
+            senses = senses & (value > 0.0)  # a wall hides the target
+        else:
+            value = np.asarray(evaluate(pos[:, None, :], tgt[None, :, :], self.spec),
+                               dtype=np.float64).reshape(senses.shape)
         value = np.where(senses, value, -1.0)
         best = np.argmax(value, axis=0)
         observer = np.where(senses.any(axis=0), best, -1).astype(np.int64)
@@ -266,17 +291,4 @@ class AcmommtOptions:
     step: float | None = None
 
 
-@register_policy(
-    "acmommt", options=AcmommtOptions,
-    summary="A-CMOMMT (Parker 2002): weighted force vectors to targets, away from teammates",
-)
-def build_acmommt(context: PolicyContext, options: AcmommtOptions) -> AcmommtPolicy:
-    """:class:`AcmommtPolicy` for ``context``.
-
-    Examples
-    --------
-    >>> build_acmommt(PolicyContext(spec=ViewSpec(0.6, 0.12)),
-    ...               AcmommtOptions()).profile.sensing_range
-    1.11
-    """
-    return AcmommtPolicy(spec=context.spec, **asdict(options))
+AcmommtPolicy.Options = AcmommtOptions

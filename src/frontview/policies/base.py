@@ -4,8 +4,9 @@ A *policy* decides every ``dT`` which robot observes which targets and where
 each robot should go. The simulator asks only for ``policy.plan(robots,
 targets, *, available, energy_used, previous)`` and reads the returned
 :class:`~frontview.scheduling.Plan` through ``robot_goals()`` and
-``observer()``. The paper's scheduler (:class:`frontview.scheduling.Planner`)
-is such a policy; the baselines of :mod:`frontview.policies` are others.
+``observer()``. The paper's scheduler (:class:`frontview.scheduling.Planner`,
+registered as ``paper``) is such a policy; the baselines of
+:mod:`frontview.policies` are others.
 
 A plain :class:`~frontview.scheduling.Plan` gives goals only to the robots
 serving a group, and the simulator stops the others. Baselines whose robots
@@ -29,7 +30,6 @@ from ..scheduling import Plan
 from ..scheduling.grouping import as_targets
 
 __all__ = [
-    "NoOptions",
     "Policy",
     "PolicyInputs",
     "TeamPlan",
@@ -44,7 +44,8 @@ class Policy(Protocol):
     """The interface of a team policy: one :meth:`plan` call per ``dT``.
 
     :class:`frontview.scheduling.Planner` and every policy of
-    :func:`frontview.policies.make_policy` satisfy it.
+    :func:`frontview.policies.make_policy` satisfy it;
+    :func:`frontview.testing.check_policy` checks a new one.
     """
 
     def plan(
@@ -72,11 +73,6 @@ class Policy(Protocol):
             The plan this policy returned at the previous step.
         """
         ...
-
-
-@dataclass(frozen=True, kw_only=True)
-class NoOptions:
-    """A policy without options in scenario files."""
 
 
 def _frozen(arr: np.ndarray) -> np.ndarray:
@@ -231,16 +227,18 @@ def front_positions(targets: FloatArray, spec: ViewSpec) -> FloatArray:
     """Eq. (4) for single targets in closed form: ``d_opt`` straight in front, shape (K, 2).
 
     The facing term is 1 along the ray ``phi + facing_offset`` and eq. (1)
-    peaks at ``d_opt`` (or is largest at ``max_range`` when that is shorter).
+    peaks at ``d_opt`` (or is largest at ``max_range`` when that is shorter):
+    :func:`frontview.placement.front_optima`, shared with
+    :func:`frontview.optimal_position` and the planner.
 
     Examples
     --------
     >>> front_positions(np.array([[0.0, 0.0, np.pi / 2]]), ViewSpec(2.0, 0.4)).round(12)
     array([[0., 2.]])
     """
-    dist = spec.d_opt if spec.max_range is None else min(spec.d_opt, spec.max_range)
-    psi = targets[:, 2] + spec.facing_offset
-    return targets[:, :2] + dist * np.stack([np.cos(psi), np.sin(psi)], axis=-1)
+    from ..placement import front_optima  # the one closed form of eq. (4) for one target
+
+    return front_optima(targets, spec)[0]
 
 
 def plan_from_observer(

@@ -1,26 +1,32 @@
 """What a policy may know before the run: :class:`PolicyContext`.
 
-Most policies need only the view model and the planner's threshold and
-hysteresis. The static-camera baseline plans its layout offline and so also
-needs the team's start poses and the targets' motion models (to predict where
-targets will be); the context carries them.
+Every policy gets the view model and the world: the region S, how far from
+walls a camera must stand, and from those the placement and evaluation that
+respect walls and lines of sight (:meth:`PolicyContext.place`,
+:meth:`PolicyContext.evaluate`, :meth:`PolicyContext.free`), so that every
+policy, baselines included, places only at free points that see their
+targets. The static-camera baseline plans its layout offline and so also
+needs the team's start poses and a way to predict the targets; the context
+carries them.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from functools import partial
+from typing import Any
 
 import numpy as np
 
 from .._validate import FloatArray, as_matrix
 from ..errors import PlanningError
-from ..evaluation import ViewSpec
+from ..evaluation import ViewSpec, evaluate
+from ..placement import PlacementBatch, optimal_positions
 from ..targets.base import MotionModel
-
-if TYPE_CHECKING:
-    from ..scenario.schema import Scenario
+from ..world.placement import optimal_positions_in
+from ..world.region import Region
+from ..world.visibility import evaluate_visible
 
 __all__ = ["PolicyContext"]
 
@@ -33,14 +39,18 @@ class PolicyContext:
     ----------
     spec : ViewSpec
         The evaluation model (eqs. 1-5).
-    threshold : float
-        Least acceptable evaluation, in (0, 1]; default 0.5 (the paper's).
-    hysteresis : float
-        Relative switching margin of assignments, in [0, 1); default 0.2.
+    world : Region, optional
+        The region S; None (default) for the open plane.
+    clearance : float
+        How far camera goals keep from walls in the world, m (>= 0; the
+        robot's radius plus the navigator's path margin); default 0.
     robots : array_like, shape (M, 3), optional
         Start poses of the team; needed by policies that plan offline.
     targets : sequence of MotionModel, optional
         The targets' motion models, to predict their positions offline.
+    traffic : object, optional
+        The scenario's :class:`frontview.targets.visitors.Traffic`, to predict
+        visitors offline (from a sample of its own).
     duration : float, optional
         Length of the run, s (> 0); how far ahead to predict.
     plan_dt : float
@@ -48,19 +58,20 @@ class PolicyContext:
 
     Examples
     --------
-    >>> PolicyContext(spec=ViewSpec(0.6, 0.12)).threshold
-    0.5
-    >>> PolicyContext(spec=ViewSpec(0.6, 0.12), threshold=1.5)
+    >>> PolicyContext(spec=ViewSpec(0.6, 0.12)).place(np.array([[[0.0, 0.0, 0.0]]])).positions
+    array([[0.6, 0. ]])
+    >>> PolicyContext(spec=ViewSpec(0.6, 0.12), clearance=-1.0)
     Traceback (most recent call last):
     ...
-    frontview.errors.PlanningError: PolicyContext.threshold must be in (0, 1], got 1.5
+    frontview.errors.PlanningError: PolicyContext.clearance must be >= 0, got -1.0
     """
 
     spec: ViewSpec
-    threshold: float = 0.5
-    hysteresis: float = 0.2
+    world: Region | None = None
+    clearance: float = 0.0
     robots: Any = None
     targets: tuple[MotionModel, ...] = ()
+    traffic: Any = None
     duration: float | None = None
     plan_dt: float = 0.5
     _robots: FloatArray | None = field(init=False, repr=False, compare=False, default=None)
@@ -68,12 +79,12 @@ class PolicyContext:
     def __post_init__(self) -> None:
         if not isinstance(self.spec, ViewSpec):
             raise PlanningError(f"PolicyContext.spec must be a ViewSpec, got {self.spec!r}")
-        checks = (
-            ("threshold", self.threshold, lambda v: 0.0 < v <= 1.0, "in (0, 1]"),
-            ("hysteresis", self.hysteresis, lambda v: 0.0 <= v < 1.0, "in [0, 1)"),
+        if self.world is not None and not isinstance(self.world, Region):
+            raise PlanningError(f"PolicyContext.world must be a Region, got {self.world!r}")
+        for name, value, ok, want in (
+            ("clearance", self.clearance, lambda v: v >= 0.0, ">= 0"),
             ("plan_dt", self.plan_dt, lambda v: v > 0.0, "> 0"),
-        )
-        for name, value, ok, want in checks:
+        ):
             if not _number(value) or not ok(value):
                 raise PlanningError(f"PolicyContext.{name} must be {want}, got {value!r}")
         if self.duration is not None and not (_number(self.duration) and self.duration > 0):
@@ -100,25 +111,38 @@ class PolicyContext:
             raise PlanningError("this policy needs PolicyContext.robots (the team's start poses)")
         return self._robots
 
-    @classmethod
-    def from_scenario(cls, scenario: Scenario) -> PolicyContext:
-        """The context of a :class:`frontview.scenario.Scenario`.
+    @property
+    def placer(self) -> Any:
+        """The placement function for :class:`frontview.scheduling.Planner`'s ``placer``:
+        None in the open plane (its own eq. 4), the region-aware search in a world."""
+        if self.world is None:
+            return None
+        return partial(optimal_positions_in, self.world, clearance=self.clearance)
 
-        Parameters
-        ----------
-        scenario : Scenario
-            Its view, planner threshold and hysteresis, robots, targets,
-            duration and ``dT`` are used.
-        """
-        return cls(
-            spec=scenario.view,
-            threshold=scenario.planner.threshold,
-            hysteresis=scenario.planner.hysteresis,
-            robots=np.array([rb.pose for rb in scenario.robots]),
-            targets=scenario.targets,
-            duration=scenario.sim.duration,
-            plan_dt=scenario.sim.plan_dt,
-        )
+    def place(self, targets: Any, *, mask: Any = None) -> PlacementBatch:
+        """Eq. (4) for groups ``(B, K, 3)``: in a world, at free points that see the group."""
+        if self.world is None:
+            return optimal_positions(targets, self.spec, mask=mask)
+        return optimal_positions_in(self.world, targets, self.spec, mask=mask,
+                                    clearance=self.clearance)
+
+    def evaluate(self, cameras: Any, targets: Any) -> Any:
+        """Eq. (3), 0 where a wall blocks the line of sight (broadcast like
+        :func:`frontview.evaluate`)."""
+        if self.world is None:
+            return evaluate(cameras, targets, self.spec)
+        return evaluate_visible(cameras, targets, self.spec, self.world)
+
+    def free(self, points: FloatArray) -> FloatArray:
+        """Points ``(N, 2)`` moved to the nearest point ``clearance`` from every wall
+        (NaN rows stay NaN; the open plane leaves them)."""
+        if self.world is None:
+            return points
+        out = np.array(points, dtype=np.float64, copy=True)
+        ok = ~np.isnan(out[:, 0])
+        if ok.any():
+            out[ok] = self.world.nearest_free(out[ok], clearance=self.clearance)
+        return out
 
 
 def _number(value: Any) -> bool:

@@ -17,8 +17,8 @@ the hysteresis is the scenario's ``planner.hysteresis``.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import Any
+from dataclasses import dataclass, field
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -26,13 +26,22 @@ from ..errors import PlanningError
 from ..evaluation import ViewSpec
 from ..scheduling import Plan
 from ..scheduling.assignment import greedy_match
-from .base import NoOptions, TeamPlan, front_positions, plan_from_observer, policy_inputs
+from .base import TeamPlan, front_positions, plan_from_observer, policy_inputs
 from .context import PolicyContext
 from .registry import register_policy
 
-__all__ = ["NearestPolicy", "build_nearest"]
+__all__ = ["NearestOptions", "NearestPolicy"]
 
 
+@dataclass(frozen=True, kw_only=True)
+class NearestOptions:
+    """Options of ``"nearest"``: the switching margins (see :class:`NearestPolicy`)."""
+
+    hysteresis: float = 0.2
+    hysteresis_distance: float = 0.0
+
+
+@register_policy
 @dataclass(frozen=True, kw_only=True)
 class NearestPolicy:
     """Nearest free camera per target, one target per camera.
@@ -44,6 +53,9 @@ class NearestPolicy:
         Relative margin in [0, 1) a challenger must beat the incumbent by; default 0.2.
     hysteresis_distance : float
         Absolute margin, m (>= 0); default 0.
+    context : PolicyContext, optional
+        The world to place in (each target's own region-aware optimum);
+        default the open plane.
 
     Examples
     --------
@@ -57,9 +69,27 @@ class NearestPolicy:
     (((0,), (1,)), array([0, 1]), (2,))
     """
 
+    name: ClassVar[str] = "nearest"
+    summary: ClassVar[str] = "nearest free camera per target at its eq. (4) optimum, no grouping"
+    Options: ClassVar[type] = NearestOptions
+
     spec: ViewSpec
     hysteresis: float = 0.2
     hysteresis_distance: float = 0.0
+    context: PolicyContext | None = field(default=None, repr=False, compare=False)
+
+    @classmethod
+    def from_context(cls, context: PolicyContext, options: NearestOptions) -> NearestPolicy:
+        """The policy for ``context`` with ``options``.
+
+        Examples
+        --------
+        >>> NearestPolicy.from_context(PolicyContext(spec=ViewSpec(0.6, 0.12)),
+        ...                            NearestOptions(hysteresis=0.1)).hysteresis
+        0.1
+        """
+        return cls(spec=context.spec, hysteresis=options.hysteresis,
+                   hysteresis_distance=options.hysteresis_distance, context=context)
 
     def __post_init__(self) -> None:
         if not isinstance(self.spec, ViewSpec):
@@ -85,7 +115,11 @@ class NearestPolicy:
         pos, tgt, avail, _, prev = policy_inputs(robots, targets, available, energy_used,
                                                  previous)
         m, k = pos.shape[0], tgt.shape[0]
-        goals = front_positions(tgt, self.spec)
+        ctx = self.context
+        if ctx is None or ctx.world is None or k == 0:
+            goals = front_positions(tgt, self.spec)
+        else:  # each target's own optimum at a free point that sees it
+            goals = ctx.place(tgt[:, None, :]).positions
         free = np.flatnonzero(avail)
         observer = np.full(k, -1, dtype=np.int64)
         if free.size and k:
@@ -107,19 +141,3 @@ class NearestPolicy:
         seen = observer >= 0
         robot_goals[observer[seen]] = goals[seen]
         return plan_from_observer(observer, robot_goals, tgt, self.spec, policy="nearest")
-
-
-@register_policy(
-    "nearest", options=NoOptions,
-    summary="nearest free camera per target at its eq. (4) optimum, no grouping",
-)
-def build_nearest(context: PolicyContext, options: NoOptions) -> NearestPolicy:
-    """:class:`NearestPolicy` with the context's hysteresis.
-
-    Examples
-    --------
-    >>> build_nearest(PolicyContext(spec=ViewSpec(0.6, 0.12), hysteresis=0.1),
-    ...               NoOptions()).hysteresis
-    0.1
-    """
-    return NearestPolicy(spec=context.spec, hysteresis=context.hysteresis)

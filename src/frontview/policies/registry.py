@@ -1,17 +1,19 @@
 """Team policies by name: the names the CLI (``--policies``) and scenario files (``policy:``) use.
 
-Each entry pairs a build function ``build(context, options) -> Policy`` with
-the frozen dataclass of its options (the keys a scenario's ``policy:`` mapping
-may carry besides ``kind``). Policy modules register themselves on import.
+Each registered class has a ``name``, a one-line ``summary``, an ``Options``
+frozen dataclass (the keys a scenario's ``policy:`` mapping may carry besides
+``kind``) and a ``from_context(context, options)`` class method that builds
+the policy. Policy modules register themselves on import, in the one
+:class:`~frontview._registry.Registry` class every family shares.
 """
 
 from __future__ import annotations
 
-import difflib
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, fields
-from typing import Any, TypeVar
+from typing import Any
 
+from .._registry import Registry
 from ..errors import PlanningError
 from .base import Policy
 from .context import PolicyContext
@@ -19,63 +21,18 @@ from .context import PolicyContext
 __all__ = [
     "POLICIES",
     "PolicyChoice",
-    "PolicyEntry",
-    "get_policy",
+    "make_options",
     "make_policy",
+    "parse_policy_spec",
     "policy_names",
     "register_policy",
+    "split_policy_spec",
 ]
 
-BuildFn = Callable[[PolicyContext, Any], Policy]
-F = TypeVar("F", bound=BuildFn)
+POLICIES: Registry[Any] = Registry("policy")
+"""Registered policy classes by their ``name``."""
 
-
-@dataclass(frozen=True)
-class PolicyEntry:
-    """One registered policy.
-
-    Attributes
-    ----------
-    name : str
-        The registry key.
-    build : callable
-        ``build(context, options) -> Policy``.
-    options : type
-        Frozen dataclass of the policy's options (all fields have defaults).
-    summary : str
-        One line for ``--help`` texts and reports.
-    """
-
-    name: str
-    build: BuildFn
-    options: type
-    summary: str
-
-    def option_names(self) -> tuple[str, ...]:
-        """Names of the options, in declaration order."""
-        return tuple(f.name for f in fields(self.options))
-
-
-POLICIES: dict[str, PolicyEntry] = {}
-"""Registered policies by name."""
-
-
-def register_policy(name: str, *, options: type, summary: str) -> Callable[[F], F]:
-    """Decorator: register ``build(context, options) -> Policy`` under ``name``.
-
-    Raises
-    ------
-    ValueError
-        If ``name`` is empty or taken.
-    """
-
-    def decorate(build: F) -> F:
-        if not name or name in POLICIES:
-            raise ValueError(f"policy name {name!r} is empty or already registered")
-        POLICIES[name] = PolicyEntry(name, build, options, summary)
-        return build
-
-    return decorate
+register_policy = POLICIES.register
 
 
 def policy_names() -> tuple[str, ...]:
@@ -84,34 +41,46 @@ def policy_names() -> tuple[str, ...]:
     Examples
     --------
     >>> policy_names()
-    ('acmommt', 'energy', 'hungarian', 'nearest', 'paper', 'static')
+    ('acmommt', 'nearest', 'paper', 'static')
     """
-    return tuple(sorted(POLICIES))
+    return POLICIES.names()
 
 
-def get_policy(name: str) -> PolicyEntry:
-    """The entry registered as ``name``.
+def option_names(cls: type) -> tuple[str, ...]:
+    """The option names of policy class ``cls``, in declaration order."""
+    return tuple(f.name for f in fields(cls.Options))
 
-    Raises
-    ------
-    PlanningError
-        For an unknown name; the message lists the valid ones.
+
+def make_options(name: str, options: Mapping[str, Any]) -> Any:
+    """``Options(**options)`` of the policy ``name``, with unknown keys reported by name.
 
     Examples
     --------
-    >>> get_policy("paper").summary  # doctest: +ELLIPSIS
-    "the paper's scheduler: ..."
-    >>> get_policy("papr")  # doctest: +ELLIPSIS
+    >>> make_options("paper", {"assignment": "energy"}).assignment
+    'energy'
+    >>> make_options("paper", {"asignment": "energy"})
     Traceback (most recent call last):
     ...
-    frontview.errors.PlanningError: unknown policy 'papr' (did you mean 'paper'?); valid: ...
+    frontview.errors.PlanningError: policy 'paper' has no option 'asignment'; did you mean ...
     """
-    entry = POLICIES.get(name) if isinstance(name, str) else None
-    if entry is None:
-        close = difflib.get_close_matches(str(name), list(POLICIES), n=1)
-        hint = f" (did you mean {close[0]!r}?)" if close else ""
-        raise PlanningError(f"unknown policy {name!r}{hint}; valid: {', '.join(policy_names())}")
-    return entry
+    import difflib
+
+    cls = POLICIES.lookup(name)
+    valid = option_names(cls)
+    for key in options:
+        if key not in valid:
+            close = difflib.get_close_matches(str(key), valid, n=1)
+            hint = f"; did you mean {close[0]!r}?" if close else ""
+            raise PlanningError(
+                f"policy {name!r} has no option {key!r}{hint} "
+                f"(choose from {', '.join(valid) if valid else 'none'})"
+            )
+    try:
+        return cls.Options(**options)
+    except (TypeError, ValueError) as exc:
+        if isinstance(exc, PlanningError):
+            raise
+        raise PlanningError(f"policy {name!r}: {exc}") from None
 
 
 def make_policy(name: str, context: PolicyContext, **options: Any) -> Policy:
@@ -127,60 +96,95 @@ def make_policy(name: str, context: PolicyContext, **options: Any) -> Policy:
 
     Raises
     ------
+    UnknownNameError
+        For an unknown name.
     PlanningError
-        For an unknown name or option (the message lists the valid ones) or an
+        For an unknown option (the message lists the valid ones) or an
         invalid option value.
 
     Examples
     --------
     >>> from frontview import ViewSpec
-    >>> policy = make_policy("energy", PolicyContext(spec=ViewSpec(0.6, 0.12)), weight=0.5)
+    >>> policy = make_policy("paper", PolicyContext(spec=ViewSpec(0.6, 0.12)),
+    ...                      assignment="energy", energy_weight=0.5)
     >>> policy.policy
-    EnergyPolicy(weight=0.5)
-    >>> make_policy("energy", PolicyContext(spec=ViewSpec(0.6, 0.12)), wieght=0.5)
+    EnergyRule(weight=0.5)
+    """
+    return PolicyChoice(name, make_options(name, options)).build(context)
+
+
+def parse_policy_spec(text: str) -> PolicyChoice:
+    """A policy from the command line: ``NAME`` or ``NAME:KEY=VALUE[:KEY=VALUE...]``.
+
+    Values are read as YAML scalars (numbers, booleans, strings).
+
+    Examples
+    --------
+    >>> parse_policy_spec("paper:assignment=energy:energy_weight=0.2").to_dict()
+    {'kind': 'paper', 'threshold': 0.5, 'assignment': 'energy', 'energy_weight': 0.2,
+     'hysteresis': 0.2}
+    >>> parse_policy_spec("paper:assignment")
     Traceback (most recent call last):
     ...
-    frontview.errors.PlanningError: policy 'energy' has no option 'wieght'; valid: weight
+    frontview.errors.PlanningError: policy 'paper:assignment': expected KEY=VALUE after ':', ...
     """
-    entry = get_policy(name)
-    return entry.build(context, make_options(entry, options))
+    name, options = split_policy_spec(text)
+    return PolicyChoice(name, make_options(name, options))
 
 
-def make_options(entry: PolicyEntry, options: Mapping[str, Any]) -> Any:
-    """``entry.options(**options)``, with unknown keys reported by name."""
-    valid = entry.option_names()
-    for key in options:
-        if key not in valid:
-            raise PlanningError(
-                f"policy {entry.name!r} has no option {key!r}; "
-                f"valid: {', '.join(valid) if valid else '(none)'}"
-            )
-    try:
-        return entry.options(**options)
-    except (TypeError, ValueError) as exc:
-        if isinstance(exc, PlanningError):
-            raise
-        raise PlanningError(f"policy {entry.name!r}: {exc}") from None
+def split_policy_spec(text: str) -> tuple[str, dict[str, Any]]:
+    """``NAME[:KEY=VALUE...]`` as the name and the options given (not yet validated).
+
+    Examples
+    --------
+    >>> split_policy_spec("paper:assignment=energy:energy_weight=0.2")
+    ('paper', {'assignment': 'energy', 'energy_weight': 0.2})
+    """
+    import yaml
+
+    name, *pairs = str(text).split(":")
+    options: dict[str, Any] = {}
+    for pair in pairs:
+        key, sep, value = pair.partition("=")
+        if not sep or not key:
+            raise PlanningError(f"policy {text!r}: expected KEY=VALUE after ':', got {pair!r}")
+        options[key] = yaml.safe_load(value) if value else ""
+    return name, options
 
 
 @dataclass(frozen=True)
 class PolicyChoice:
-    """A policy named in a scenario file: its ``kind`` and validated options.
+    """A policy named in a scenario file or on the command line: ``kind`` and its options.
 
     Attributes
     ----------
     kind : str
         A registered name.
     options : object
-        An instance of the entry's options dataclass.
+        An instance of the policy's ``Options`` dataclass.
     """
 
     kind: str
     options: Any
 
+    @property
+    def label(self) -> str:
+        """A short name for tables: the kind, with the options that differ from the defaults."""
+        default = POLICIES.lookup(self.kind).Options()
+        diff = [f"{f.name}={getattr(self.options, f.name)}" for f in fields(self.options)
+                if getattr(self.options, f.name) != getattr(default, f.name)]
+        return self.kind if not diff else f"{self.kind}:{':'.join(diff)}"
+
+    @property
+    def threshold(self) -> float:
+        """The policy's evaluation threshold if it has one, else the paper's 0.5."""
+        value = getattr(self.options, "threshold", None)
+        return 0.5 if value is None else float(value)
+
     def build(self, context: PolicyContext) -> Policy:
         """The policy for ``context``."""
-        return get_policy(self.kind).build(context, self.options)
+        policy: Policy = POLICIES.lookup(self.kind).from_context(context, self.options)
+        return policy
 
     def to_dict(self) -> dict[str, Any]:
         """``{"kind": ..., **options}`` as in a scenario file."""

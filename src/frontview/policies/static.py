@@ -42,8 +42,8 @@ layout_seed : int
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
-from typing import Any
+from dataclasses import dataclass, field
+from typing import Any, ClassVar
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
@@ -63,7 +63,6 @@ __all__ = [
     "StaticLayout",
     "StaticOptions",
     "StaticPolicy",
-    "build_static",
     "predict_target_poses",
     "static_layout",
 ]
@@ -140,7 +139,7 @@ class StaticLayout:
 
 def static_layout(
     poses: Any, n_cameras: int, spec: ViewSpec, *, max_points: int = 1500, seed: int = 0,
-    max_passes: int = 5,
+    max_passes: int = 5, context: PolicyContext | None = None,
 ) -> StaticLayout:
     """Camera stations maximising the expected best evaluation over sampled target poses.
 
@@ -157,6 +156,9 @@ def static_layout(
         Seed of that subset; default 0.
     max_passes : int, optional
         Rounds of single swaps after the greedy pass; default 5.
+    context : PolicyContext, optional
+        In a world, candidates are each pose's region-aware optimum and walls
+        block the evaluation; default the open plane.
 
     Returns
     -------
@@ -186,9 +188,14 @@ def static_layout(
     if pts.shape[0] > max_points:
         keep = make_rng(seed).choice(pts.shape[0], size=max_points, replace=False)
         pts = pts[np.sort(keep)]
-    cand = front_positions(pts, spec)
-    # value[c, n]: eq. (3) of sampled pose n from candidate station c
-    value = np.asarray(evaluate(cand[:, None, :], pts[None, :, :], spec), dtype=np.float64)
+    if context is None or context.world is None:
+        cand = front_positions(pts, spec)
+        # value[c, n]: eq. (3) of sampled pose n from candidate station c
+        value = np.asarray(evaluate(cand[:, None, :], pts[None, :, :], spec), dtype=np.float64)
+    else:
+        cand = context.place(pts[:, None, :]).positions
+        value = np.asarray(context.evaluate(cand[:, None, :], pts[None, :, :]),
+                           dtype=np.float64)
     n_cand = cand.shape[0]
     chosen: list[int] = []
     best = np.zeros(pts.shape[0])
@@ -232,6 +239,7 @@ def assign_stations(starts: FloatArray, stations: FloatArray) -> FloatArray:
     return out
 
 
+@register_policy
 @dataclass(frozen=True, kw_only=True)
 class StaticPolicy:
     """Cameras on fixed stations; every dT each target goes to the camera that sees it best.
@@ -255,8 +263,61 @@ class StaticPolicy:
     (((0, 1),), array([0]), [[0.0, 0.6], [0.0, -0.6]])
     """
 
+    name: ClassVar[str] = "static"
+    summary: ClassVar[str] = ("cameras on stations planned offline from predicted target "
+                              "positions; pan only")
+    Options: ClassVar[type]  # StaticOptions, below
+
     spec: ViewSpec
     positions: Any = None
+    context: PolicyContext | None = field(default=None, repr=False, compare=False)
+
+    @classmethod
+    def from_context(cls, context: PolicyContext, options: Any) -> StaticPolicy:
+        """The policy with the layout of ``options`` for ``context``.
+
+        The targets are predicted from their motion models, visitors from a
+        sample of the scenario's traffic drawn with the layout seed (never the
+        run's own).
+
+        Raises
+        ------
+        PlanningError
+            For ``layout: optimized`` without the context's robots, targets
+            (or traffic) and duration.
+
+        Examples
+        --------
+        >>> from frontview.targets import ConstantVelocity
+        >>> ctx = PolicyContext(spec=ViewSpec(0.6, 0.12), robots=[[0, 0, 0], [3, 0, 0]],
+        ...                     targets=[ConstantVelocity(start=(0, 0), velocity=(0.1, 0))],
+        ...                     duration=10.0)
+        >>> StaticPolicy.from_context(ctx, StaticOptions()).positions.shape
+        (2, 2)
+        """
+        if options.layout == "initial":
+            return cls(spec=context.spec, context=context)
+        starts = context.start_poses[:, :2]
+        if not (context.targets or context.traffic is not None) or context.duration is None:
+            raise PlanningError("the static layout needs PolicyContext.targets (or traffic) "
+                                "and duration (to predict targets)")
+        times = np.arange(0.0, context.duration + 0.5 * context.plan_dt, context.plan_dt)
+        parts = []
+        if context.targets:
+            parts.append(predict_target_poses(context.targets, times, draws=options.draws,
+                                              seed=options.layout_seed).reshape(-1, 3))
+        if context.traffic is not None and context.world is not None:
+            rng = np.random.default_rng([int(options.layout_seed), _LAYOUT_STREAM, 1])
+            for stream in rng.spawn(options.draws):
+                visits = context.traffic.sample(context.world, times, seed=stream).poses
+                flat = visits.reshape(-1, 3)
+                parts.append(flat[~np.isnan(flat[:, 0])])
+        poses = np.concatenate(parts) if parts else np.zeros((0, 3))
+        layout = static_layout(poses, starts.shape[0], context.spec,
+                               max_points=options.max_points, seed=options.layout_seed,
+                               context=context)
+        return cls(spec=context.spec, positions=assign_stations(starts, layout.positions),
+                   context=context)
 
     def __post_init__(self) -> None:
         if not isinstance(self.spec, ViewSpec):
@@ -287,8 +348,10 @@ class StaticPolicy:
             )
         else:
             stations = np.array(self.positions)
-        value = np.asarray(evaluate(pos[:, None, :], tgt[None, :, :], self.spec),
-                           dtype=np.float64).reshape(m, tgt.shape[0])
+        ctx = self.context
+        scores = (evaluate(pos[:, None, :], tgt[None, :, :], self.spec)
+                  if ctx is None else ctx.evaluate(pos[:, None, :], tgt[None, :, :]))
+        value = np.asarray(scores, dtype=np.float64).reshape(m, tgt.shape[0])
         value[~avail] = -1.0
         observer = np.argmax(value, axis=0) if m else np.zeros(0, dtype=np.int64)
         observer = np.where(avail.any(), observer, -1).astype(np.int64)
@@ -325,37 +388,4 @@ class StaticOptions:
                 raise PlanningError(f"StaticOptions.{name} must be an int >= {low}, got {value!r}")
 
 
-@register_policy(
-    "static", options=StaticOptions,
-    summary="cameras on stations planned offline from predicted target positions; pan only",
-)
-def build_static(context: PolicyContext, options: StaticOptions) -> StaticPolicy:
-    """:class:`StaticPolicy` with the layout of ``options`` for ``context``.
-
-    Raises
-    ------
-    PlanningError
-        For ``layout: optimized`` without the context's robots, targets and duration.
-
-    Examples
-    --------
-    >>> from frontview.targets import ConstantVelocity
-    >>> ctx = PolicyContext(spec=ViewSpec(0.6, 0.12), robots=[[0, 0, 0], [3, 0, 0]],
-    ...                     targets=[ConstantVelocity(start=(0, 0), velocity=(0.1, 0))],
-    ...                     duration=10.0)
-    >>> build_static(ctx, StaticOptions()).positions.shape
-    (2, 2)
-    """
-    if options.layout == "initial":
-        return StaticPolicy(spec=context.spec)
-    starts = context.start_poses[:, :2]
-    if not context.targets or context.duration is None:
-        raise PlanningError(
-            "the static layout needs PolicyContext.targets and duration (to predict targets)"
-        )
-    times = np.arange(0.0, context.duration + 0.5 * context.plan_dt, context.plan_dt)
-    poses = predict_target_poses(context.targets, times, draws=options.draws,
-                                 seed=options.layout_seed)
-    layout = static_layout(poses.reshape(-1, 3), starts.shape[0], context.spec,
-                           max_points=options.max_points, seed=options.layout_seed)
-    return StaticPolicy(spec=context.spec, positions=assign_stations(starts, layout.positions))
+StaticPolicy.Options = StaticOptions

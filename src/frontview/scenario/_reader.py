@@ -22,9 +22,9 @@ from typing import Any
 
 import yaml
 
-from ..errors import ScenarioError
+from ..errors import ParameterTypeError, ScenarioError
 
-__all__ = ["Context", "UniqueKeyLoader", "dataclass_keys", "read_dataclass"]
+__all__ = ["Context", "StrictLoader", "UniqueKeyLoader", "dataclass_keys", "read_dataclass"]
 
 _FIELD = re.compile(r"^\w+\.(?P<field>\w+)(?P<index>\[\d+\])?\s+(?P<rest>.*)$")
 _MESSAGE = re.compile(
@@ -50,6 +50,84 @@ def _unique_mapping(loader: UniqueKeyLoader, node: yaml.MappingNode, deep: bool 
 
 
 UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _unique_mapping)
+
+MAX_DEPTH = 32
+"""Deepest nesting of mappings and lists in a scenario file (the built-ins need 5)."""
+MAX_INT_DIGITS = 18
+"""Longest integer a scenario file may write: counts, seeds and steps fit in int64."""
+
+
+class StrictLoader(UniqueKeyLoader):
+    """:class:`UniqueKeyLoader` with the YAML 1.2 core schema, less its hex and octal ints.
+
+    PyYAML resolves plain scalars with YAML 1.1 rules: ``1_000`` is 1000,
+    ``12:30:00`` is 45000 (base 60), ``0x10`` is 16, ``017`` is 15, ``yes`` and
+    ``on`` are true and ``2024-01-02`` is a date. Here only ``true``/``false``,
+    ``null``/``~``, decimal integers and decimal floats (with ``.inf``,
+    ``.nan``) are resolved; everything else stays a string, which the schema
+    then rejects where it wants a number ("expected a number, found '0x10'").
+    Aliases (``*name``) are refused, so no "billion laughs" expansion can happen;
+    nesting deeper than :data:`MAX_DEPTH` and integers longer than
+    :data:`MAX_INT_DIGITS` digits are errors with the line and column.
+    """
+
+    yaml_implicit_resolvers: dict[Any, Any] = {}  # noqa: RUF012 (PyYAML reads the class attribute)
+    _depth = 0
+
+    def compose_node(self, parent: Any, index: Any) -> Any:
+        if self.check_event(yaml.events.AliasEvent):
+            event = self.peek_event()
+            raise yaml.composer.ComposerError(
+                None, None, f"aliases are not allowed (*{event.anchor})", event.start_mark
+            )
+        self._depth += 1
+        try:
+            if self._depth > MAX_DEPTH:
+                raise yaml.composer.ComposerError(
+                    None, None, f"nested deeper than {MAX_DEPTH} levels",
+                    self.peek_event().start_mark,
+                )
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+
+
+def _core_int(loader: StrictLoader, node: yaml.ScalarNode) -> int:
+    text = loader.construct_scalar(node)
+    digits = len(text.lstrip("+-"))
+    if digits > MAX_INT_DIGITS:
+        raise yaml.constructor.ConstructorError(
+            None, None, f"an integer of {digits} digits is too large (at most "
+            f"{MAX_INT_DIGITS})", node.start_mark,
+        )
+    return int(text, 10)  # decimal: "017" is 17, not YAML 1.1's octal 15
+
+
+def _core_float(loader: StrictLoader, node: yaml.ScalarNode) -> float:
+    text = str(loader.construct_scalar(node))
+    low = text.lower().lstrip("+-")
+    if low in (".inf", ".nan"):
+        value = math.nan if low == ".nan" else math.inf
+        return -value if text.startswith("-") else value
+    value = float(text)
+    if not math.isfinite(value):
+        raise yaml.constructor.ConstructorError(
+            None, None, f"the number {text} is beyond the floating-point range", node.start_mark
+        )
+    return value
+
+
+for _tag, _pattern, _first in (
+    ("tag:yaml.org,2002:bool", r"^(?:true|True|TRUE|false|False|FALSE)$", "tTfF"),
+    ("tag:yaml.org,2002:null", r"^(?:~|null|Null|NULL|)$", ["~", "n", "N", ""]),
+    ("tag:yaml.org,2002:int", r"^[-+]?[0-9]+$", "-+0123456789"),
+    ("tag:yaml.org,2002:float",
+     r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?"
+     r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$", "-+0123456789."),
+):
+    StrictLoader.add_implicit_resolver(_tag, re.compile(_pattern), list(_first))
+StrictLoader.add_constructor("tag:yaml.org,2002:int", _core_int)
+StrictLoader.add_constructor("tag:yaml.org,2002:float", _core_float)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -168,7 +246,7 @@ def _kind(tp: Any) -> tuple[str, bool]:
             return "box", False
         if args == (float, float):
             return "point", False
-    raise TypeError(f"no scenario reader for type {tp!r}")
+    raise ParameterTypeError(f"no scenario reader for type {tp!r}")
 
 
 def _is_number(value: Any) -> bool:
@@ -187,8 +265,10 @@ def convert(value: Any, kind: str, optional: bool, ctx: Context, *, degrees: boo
             return None
         raise ctx.error(expected, value)
     if kind == "number":
-        if not _is_number(value) or math.isnan(value):
+        if not _is_number(value):
             raise ctx.error(expected, value)
+        if not math.isfinite(value):
+            raise ctx.error(expected.replace("a number", "a finite number"), value)
         return math.radians(value) if degrees else float(value)
     if kind == "int":
         if not isinstance(value, int) or isinstance(value, bool):

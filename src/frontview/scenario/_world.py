@@ -35,9 +35,9 @@ from typing import Any
 
 import numpy as np
 
+from ..config import DEFAULT_RADIUS, IDLE_POLICIES, IdlePolicy
 from ..errors import ScenarioError
-from ..sim.visitors import ArrivalProcess, Traffic, Visitor
-from ..sim.world_mode import DEFAULT_RADIUS, IDLE_POLICIES, IdlePolicy
+from ..targets.visitors import ArrivalProcess, Traffic, Visitor
 from ..world.navigation import NavigationParams
 from ..world.region import Region
 from . import _reader as r

@@ -1,4 +1,10 @@
-"""From a :class:`Scenario` to a running :class:`frontview.sim.Simulator`."""
+"""From a :class:`Scenario` (plain data) to a running :class:`frontview.sim.Simulation`.
+
+Parsing a scenario imports no simulation code; this module is the separate
+step that builds the runtime objects from it: the policy (given the world
+through its :class:`~frontview.policies.PolicyContext`), the estimators and
+the simulation itself.
+"""
 
 from __future__ import annotations
 
@@ -7,13 +13,19 @@ from typing import Any
 
 import numpy as np
 
+from ..config import DEFAULT_RADIUS
 from ..errors import ScenarioError
+from ..metrics.reference import with_reference
+from ..perception import make_localizer, make_target_estimator
+from ..policies import Policy, PolicyContext
 from ..rng import Seed
-from ..sim.simulator import PlannerLike, Simulator
+from ..sim.perception_hooks import WithFixedObservers
+from ..sim.simulation import Simulation
 from ..sim.trace import Trace
-from .schema import Scenario
+from .schema import PerceptionSpec, Scenario
 
-__all__ = ["build_planner", "build_simulator", "placement_clearance", "simulate"]
+__all__ = ["build_policy", "build_simulation", "placement_clearance", "policy_context",
+           "simulate"]
 
 
 def placement_clearance(scenario: Scenario) -> float:
@@ -22,65 +34,66 @@ def placement_clearance(scenario: Scenario) -> float:
     The robot's radius plus the navigator's path margin: the distance its
     roadmap keeps, so that a robot can stand exactly on its goal.
     """
-    from ..sim.world_mode import DEFAULT_RADIUS
-    from ..world.navigation import NavigationParams
+    nav = scenario.navigation
+    if nav is None:
+        from ..world.navigation import NavigationParams
 
-    nav = scenario.navigation or NavigationParams(radius=DEFAULT_RADIUS, max_speed=1.0, dt=1.0)
+        nav = NavigationParams(radius=DEFAULT_RADIUS, max_speed=1.0, dt=1.0)
     return nav.radius + nav.path_margin
 
 
-def build_planner(scenario: Scenario) -> PlannerLike:
-    """The scenario's team policy: its ``policy``, else a :class:`frontview.scheduling.Planner`.
+def policy_context(scenario: Scenario) -> PolicyContext:
+    """The :class:`PolicyContext` of a scenario: its view, world, team and targets."""
+    return PolicyContext(
+        spec=scenario.view,
+        world=scenario.world,
+        clearance=placement_clearance(scenario) if scenario.world is not None else 0.0,
+        robots=np.array([rb.pose for rb in scenario.robots]),
+        targets=scenario.targets,
+        traffic=scenario.traffic,
+        duration=scenario.sim.duration,
+        plan_dt=scenario.sim.plan_dt,
+    )
+
+
+def build_policy(scenario: Scenario) -> Policy:
+    """The scenario's team policy, built for its world.
 
     Raises
     ------
     ScenarioError
-        If the planner rejects the options (e.g. an unknown assignment policy)
-        or the policy cannot be built, naming the scenario's file and section.
+        If the policy cannot be built, naming the scenario's file and section.
     """
-    from ..scheduling import Planner
-
-    if scenario.policy is not None:
-        from ..policies import PolicyContext
-
-        try:
-            policy: PlannerLike = scenario.policy.build(PolicyContext.from_scenario(scenario))
-        except ValueError as exc:
-            file = scenario.source.removeprefix("builtin:")
-            raise ScenarioError(f"{file}: policy: {exc}") from None
-        return policy
-    opts = scenario.planner
-    placer = None
-    if scenario.world is not None:  # place only at free points that see the whole group
-        from functools import partial
-
-        from ..world.placement import optimal_positions_in
-
-        placer = partial(optimal_positions_in, scenario.world,
-                         clearance=placement_clearance(scenario))
     try:
-        planner: PlannerLike = Planner(
-            scenario.view, threshold=opts.threshold, assignment=opts.assignment,
-            hysteresis=opts.hysteresis, placer=placer,
-        )
+        return scenario.policy.build(policy_context(scenario))
     except ValueError as exc:
         file = scenario.source.removeprefix("builtin:")
-        raise ScenarioError(f"{file}: planner: {exc}") from None
-    return planner
+        raise ScenarioError(f"{file}: policy: {exc}") from None
 
 
-def build_simulator(scenario: Scenario, *, planner: PlannerLike | None = None) -> Simulator:
-    """A :class:`Simulator` for ``scenario`` (its planner built unless given).
+def _estimator(perception: PerceptionSpec | None) -> Any:
+    """A fresh target estimator (a new one per simulation: it keeps tracks)."""
+    if perception is None or perception.targets == "perfect":
+        return make_target_estimator("perfect")
+    est = make_target_estimator("kalman", sensor=perception.sensor, tracker=perception.tracker)
+    return WithFixedObservers(est, perception.observers) if perception.observers else est
 
-    With a ``perception`` section, the simulator gets a fresh target estimator
-    and robot localizer from it (:class:`frontview.scenario.schema.PerceptionSpec`).
-    """
+
+def _localizer(perception: PerceptionSpec | None) -> Any:
+    """A fresh robot localizer."""
+    if perception is None or perception.localization == "perfect":
+        return make_localizer("perfect")
+    return make_localizer("beacon", beacons=perception.beacons, params=perception.localizer)
+
+
+def build_simulation(scenario: Scenario, *, policy: Any = None) -> Simulation:
+    """A :class:`Simulation` for ``scenario`` (its policy built unless given)."""
     robots = scenario.robots
     perception = scenario.perception
     extra_meta = {} if perception is None else {"perception": perception.to_dict()}
-    return Simulator(
+    return Simulation(
         spec=scenario.view,
-        planner=build_planner(scenario) if planner is None else planner,
+        policy=build_policy(scenario) if policy is None else policy,
         controller=scenario.controller,
         robots=np.array([rb.pose for rb in robots]),
         pans=np.array([rb.heading if rb.pan is None else rb.pan for rb in robots]),
@@ -88,21 +101,22 @@ def build_simulator(scenario: Scenario, *, planner: PlannerLike | None = None) -
         config=scenario.sim,
         limits=[rb.limits for rb in robots],
         battery=[rb.battery for rb in robots],
+        camera=[rb.camera for rb in robots],
+        bodies=[rb.body for rb in robots],
+        threshold=scenario.policy.threshold,
         meta={
             "name": scenario.name,
             "description": scenario.description,
             "source": scenario.source,
-            "threshold": scenario.planner.threshold,
-            "assignment": scenario.planner.assignment,
-            "policy": None if scenario.policy is None else scenario.policy.to_dict(),
+            "policy": scenario.policy.to_dict() if policy is None else {"kind": "custom"},
             **extra_meta,
         },
         world=scenario.world,
         navigation=scenario.navigation,
         traffic=scenario.traffic,
         idle=scenario.idle,
-        estimator=None if perception is None else perception.make_estimator(),
-        localizer=None if perception is None else perception.make_localizer(),
+        estimator=_estimator(perception),
+        localizer=_localizer(perception),
     )
 
 
@@ -111,9 +125,13 @@ def simulate(
     *,
     seed: Seed = None,
     progress: Callable[[float], None] | None = None,
-    planner: Any = None,
+    policy: Any = None,
 ) -> Trace:
-    """Run ``scenario`` and return its trace.
+    """Run ``scenario`` and return its trace, with its reference quantities.
+
+    A short loop over :meth:`Simulation.step`; the trace's
+    :attr:`~frontview.sim.Trace.single_camera_best` comes from
+    :func:`frontview.metrics.with_reference`.
 
     Parameters
     ----------
@@ -123,8 +141,13 @@ def simulate(
         Overrides the scenario's own seed.
     progress : callable, optional
         Called with the completed fraction of the run.
-    planner : object, optional
-        Replaces the scenario's planner (anything with the ``Planner.plan`` signature).
+    policy : object, optional
+        Replaces the scenario's policy (anything with the ``Policy.plan`` signature).
     """
-    sim = build_simulator(scenario, planner=planner)
-    return sim.run(seed=scenario.seed if seed is None else seed, progress=progress)
+    sim = build_simulation(scenario, policy=policy)
+    sim.reset(scenario.seed if seed is None else seed)
+    while not sim.done:
+        sim.step()
+        if progress is not None:
+            progress(sim.fraction)
+    return with_reference(sim.trace())

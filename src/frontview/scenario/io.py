@@ -11,12 +11,16 @@ from typing import Any
 import yaml
 
 from ..errors import ScenarioError
-from ._reader import UniqueKeyLoader
+from ._reader import StrictLoader
 from .schema import Scenario, parse_scenario
 
-__all__ = ["builtin_names", "builtin_text", "load_scenario", "parse_yaml"]
+__all__ = ["MAX_FILE_BYTES", "builtin_names", "builtin_text", "load_scenario", "parse_yaml",
+           "read_text"]
 
 _BUILTIN = "builtin"
+
+MAX_FILE_BYTES = 4 * 1024 * 1024
+"""Largest scenario file read (4 MiB; the built-ins are under 10 kB)."""
 
 
 def _builtin_dir() -> Any:
@@ -51,11 +55,48 @@ def builtin_text(name: str) -> str:
 
 
 def parse_yaml(text: str, *, file: str) -> Any:
-    """Parse YAML text, rejecting duplicate keys; errors name ``file``."""
+    """Parse YAML text with :class:`~frontview.scenario._reader.StrictLoader`.
+
+    YAML 1.2 core-schema scalars (no ``1_000``, ``12:30:00``, ``0x10``, ``yes``),
+    no duplicate keys, no aliases, at most 32 levels deep. Errors are one line
+    naming ``file``, the line and the column.
+    """
+    if len(text) > MAX_FILE_BYTES:
+        raise ScenarioError(f"{file}: larger than the limit of {MAX_FILE_BYTES} bytes")
     try:
-        return yaml.load(text, Loader=UniqueKeyLoader)
+        return yaml.load(text, Loader=StrictLoader)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        where = f"line {mark.line + 1} column {mark.column + 1}: " if mark else ""
+        problem = " ".join(str(exc.problem or exc.context or "syntax error").split())
+        if exc.context and exc.problem:
+            problem += f" ({' '.join(str(exc.context).split())})"
+        raise ScenarioError(f"{file}: invalid YAML: {where}{problem}") from None
     except yaml.YAMLError as exc:
-        raise ScenarioError(f"{file}: invalid YAML: {exc}") from None
+        raise ScenarioError(f"{file}: invalid YAML: {' '.join(str(exc).split())}") from None
+    except RecursionError:  # pragma: no cover - the depth limit comes first
+        raise ScenarioError(f"{file}: invalid YAML: nested too deep") from None
+
+
+def read_text(path: str | os.PathLike[str]) -> str:
+    """A scenario file's text: at most :data:`MAX_FILE_BYTES`, UTF-8, errors naming the file."""
+    p = Path(path)
+    try:
+        with open(p, "rb") as fh:
+            if os.fstat(fh.fileno()).st_size > MAX_FILE_BYTES:
+                raise ScenarioError(f"{p}: larger than the limit of {MAX_FILE_BYTES} bytes")
+            raw = fh.read(MAX_FILE_BYTES + 1)
+    except OSError as exc:
+        raise ScenarioError(f"{p}: cannot read: {exc.strerror}") from None
+    if len(raw) > MAX_FILE_BYTES:
+        raise ScenarioError(f"{p}: larger than the limit of {MAX_FILE_BYTES} bytes")
+    try:
+        return raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = raw[: exc.start].count(b"\n") + 1
+        raise ScenarioError(
+            f"{p}: not UTF-8 text (byte 0x{raw[exc.start]:02x} on line {line})"
+        ) from None
 
 
 def load_scenario(name_or_path: str | os.PathLike[str]) -> Scenario:
@@ -81,7 +122,7 @@ def load_scenario(name_or_path: str | os.PathLike[str]) -> Scenario:
     """
     path = Path(name_or_path)
     if path.is_file():
-        text = path.read_text(encoding="utf-8")
+        text = read_text(path)
         data = parse_yaml(text, file=str(path))
         return parse_scenario(data, file=str(path), default_name=path.stem)
     name = os.fspath(name_or_path)

@@ -18,35 +18,37 @@ everything else SI: metres, seconds, joules)::
       facing_offset_deg: 0
       fov_deg: null
       max_range: null
-    planner:                     # PlannerOptions
-      threshold: 0.5
-      assignment: greedy
+    policy:                      # the team policy (frontview.policies); default paper
+      kind: paper                # paper | nearest | static | acmommt
+      threshold: 0.5             # the options of that policy: for paper these four
+      assignment: greedy         # greedy | hungarian | energy
+      energy_weight: null        # m per J, with assignment: energy (default 1)
       hysteresis: 0.2
-    controller:                  # a registered Controller and its gains
+    controller:                  # a registered Controller and its gains (unicycle bodies)
       kind: kanayama
       k_rho: 1.0
-    robot_defaults:              # UnicycleLimits fields and a battery, for every robot
-      max_speed: 0.25
+    robot_defaults:              # for every robot:
+      body: unicycle             # a registered body: unicycle | disc
+      max_speed: 0.25            # UnicycleLimits fields
       max_turn_rate_deg: 230
       battery: {capacity: 3900, per_meter: 5}
+      camera: {max_pan_rate_deg: 90}                 # PanCamera fields
     robots:                      # at least one
       - position: [0.0, 0.0]     # required
         heading_deg: 90          # default 0
         pan_deg: 90              # default: the heading
         max_speed: 0.2           # any robot_defaults key overrides it for this robot
+        body: disc
     targets:                     # at least one; `kind` is a registered motion model
       - kind: constant_velocity
         start: [1.0, 0.0]
         velocity: [0.1, 0.0]
         facing_deg: null         # default: the direction of motion
-    policy: energy               # optional team policy (frontview.policies), or a
-                                 # mapping {kind: energy, weight: 0.2} with its options
 
-Without ``policy`` the team runs :class:`frontview.scheduling.Planner` with
-``planner.assignment``; with it, the named policy (``paper``, ``energy``,
-``hungarian``, ``nearest``, ``static``, ``acmommt``) replaces the planner,
-and the policy decides the assignment rule (``planner.threshold`` and
-``planner.hysteresis`` still apply where the policy uses them).
+``policy`` may also be just a name (``policy: nearest``). Its options are
+checked whatever else the file says: a misspelt one is an error with a "did
+you mean". The policy's ``threshold`` (0.5 for policies without one) is also
+what the metrics count as a good view.
 
 A scenario may also take place in a region S with obstacles, entrances and
 exits, with targets that come and go (``world``, ``navigation``, ``traffic``,
@@ -80,7 +82,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from .._validate import non_negative, positive
+from ..bodies import BODIES, PanCamera
+from ..config import IdlePolicy, SimConfig
 from ..controllers.base import Controller
 from ..controllers.registry import CONTROLLERS
 from ..dynamics.battery import Battery
@@ -94,65 +97,29 @@ from ..perception import (
     RangingModel,
     TargetSensor,
     TrackerParams,
-    make_localizer,
-    make_target_estimator,
 )
+from ..policies.paper import PaperOptions
 from ..policies.registry import POLICIES, PolicyChoice
-from ..sim.simulator import SimConfig
-from ..sim.visitors import Traffic
-from ..sim.world_mode import IdlePolicy
 from ..targets.base import MotionModel
 from ..targets.registry import MOTION_MODELS
+from ..targets.visitors import Traffic
 from ..world.navigation import NavigationParams
 from ..world.region import Region
 from . import _reader as r
 from ._world import WORLD_KEYS, parse_world_sections
 
-__all__ = ["PerceptionSpec", "PlannerOptions", "RobotSpec", "Scenario", "parse_scenario"]
+__all__ = ["PerceptionSpec", "RobotSpec", "Scenario", "parse_scenario"]
 
 TOP_KEYS = (
-    "name", "description", "seed", "sim", "view", "planner", "controller",
+    "name", "description", "seed", "sim", "view", "controller",
     "robot_defaults", "robots", "targets", "policy", *WORLD_KEYS, "perception",
 )
 ROBOT_POSE_KEYS = ("position", "heading_deg", "pan_deg")
+_BODY_KEYS = ("battery", "camera", "body")
 
 
 VIEW_ANGLES = ("facing_offset", "fov")
 """ViewSpec fields written in degrees in files (``facing_offset_deg``, ``fov_deg``)."""
-
-
-@dataclass(frozen=True, kw_only=True)
-class PlannerOptions:
-    """Options of :class:`frontview.scheduling.Planner` (Section IV.B).
-
-    Parameters
-    ----------
-    threshold : float
-        Least acceptable evaluation of a group's optimal position, in (0, 1];
-        default 0.5 (the paper's).
-    assignment : str
-        Assignment policy name; default ``"greedy"`` (the paper's closest-robot rule).
-    hysteresis : float
-        Relative margin a switch of robots must win by, in [0, 1); default 0.2.
-    """
-
-    threshold: float = 0.5
-    assignment: str = "greedy"
-    hysteresis: float = 0.2
-
-    def __post_init__(self) -> None:
-        positive("PlannerOptions", "threshold", self.threshold)
-        if self.threshold > 1:
-            raise ValueError(f"PlannerOptions.threshold must be in (0, 1], got {self.threshold!r}")
-        non_negative("PlannerOptions", "hysteresis", self.hysteresis)
-        if self.hysteresis >= 1:
-            raise ValueError(
-                f"PlannerOptions.hysteresis must be in [0, 1), got {self.hysteresis!r}"
-            )
-        if not isinstance(self.assignment, str) or not self.assignment:
-            raise ValueError(
-                f"PlannerOptions.assignment must be a policy name, got {self.assignment!r}"
-            )
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -169,6 +136,9 @@ class RobotSpec:
         Start pan angle (world frame), radians; None: the heading.
     limits : UnicycleLimits
     battery : Battery
+    camera : PanCamera
+    body : str
+        A registered robot body (:data:`frontview.bodies.BODIES`); default ``"unicycle"``.
     """
 
     position: tuple[float, float]
@@ -176,6 +146,8 @@ class RobotSpec:
     pan: float | None = None
     limits: UnicycleLimits = field(default_factory=UnicycleLimits)
     battery: Battery = field(default_factory=Battery)
+    camera: PanCamera = field(default_factory=PanCamera)
+    body: str = "unicycle"
 
     @property
     def pose(self) -> tuple[float, float, float]:
@@ -185,7 +157,7 @@ class RobotSpec:
 
 @dataclass(frozen=True, kw_only=True)
 class Scenario:
-    """A validated scenario: everything :func:`frontview.scenario.build_simulator` needs.
+    """A validated scenario: everything :func:`frontview.scenario.build_simulation` needs.
 
     Attributes
     ----------
@@ -195,14 +167,13 @@ class Scenario:
     seed : int or None
     sim : SimConfig
     view : ViewSpec
-    planner : PlannerOptions
+    policy : PolicyChoice
+        The team policy and its options (default ``paper``).
     controller : Controller
     robots : tuple of RobotSpec
         Robot 0 is "camera 1" in plots.
     targets : tuple of MotionModel
         Target 0 is "target 1" ("Object 1" in the paper) in plots.
-    policy : PolicyChoice or None
-        The team policy named by the ``policy`` key; None: the planner.
     world : Region or None
         The region S; None: the open plane.
     navigation : NavigationParams or None
@@ -222,11 +193,10 @@ class Scenario:
     seed: int | None
     sim: SimConfig
     view: ViewSpec
-    planner: PlannerOptions
+    policy: PolicyChoice
     controller: Controller
     robots: tuple[RobotSpec, ...]
     targets: tuple[MotionModel, ...]
-    policy: PolicyChoice | None = None
     world: Region | None = None
     navigation: NavigationParams | None = None
     traffic: Traffic | None = None
@@ -264,50 +234,53 @@ def _target(data: Any, ctx: r.Context) -> MotionModel:
     return r.construct(cls, values, data, ctx)
 
 
-def _policy(data: Any, ctx: r.Context) -> PolicyChoice | None:
+def _policy(data: Any, ctx: r.Context) -> PolicyChoice:
     """The ``policy`` key: a registered name, or a mapping with ``kind`` and its options."""
     if data is None:
-        return None
+        return PolicyChoice("paper", PaperOptions())
     if isinstance(data, str) or not isinstance(data, Mapping):
-        return PolicyChoice(r.choice(data, POLICIES, ctx), POLICIES[str(data)].options())
+        return PolicyChoice(r.choice(data, POLICIES, ctx), POLICIES[str(data)].Options())
     data = r.mapping(data, ctx)
     if "kind" not in data:
         raise ctx.key("kind").fail(
             f"missing required key (expected one of {', '.join(sorted(POLICIES))})"
         )
     entry = POLICIES[r.choice(data["kind"], POLICIES, ctx.key("kind"))]
-    values = r.read_fields(entry.options, data, ctx, extra=("kind",))
-    return PolicyChoice(entry.name, r.construct(entry.options, values, data, ctx))
+    values = r.read_fields(entry.Options, data, ctx, extra=("kind",))
+    return PolicyChoice(entry.name, r.construct(entry.Options, values, data, ctx))
 
 
 def _robot_body(data: Mapping[str, Any], ctx: r.Context, *, extra: tuple[str, ...],
-                base: Mapping[str, Any]) -> tuple[dict[str, Any], dict[str, Any]]:
-    """Limits and battery values of a robot (or robot_defaults) mapping, over ``base``."""
-    limit_values = dict(base.get("limits", {}))
-    limit_values.update(r.read_fields(UnicycleLimits, data, ctx, extra=(*extra, "battery")))
-    battery_values = dict(base.get("battery", {}))
-    if "battery" in data:
-        battery_ctx = ctx.key("battery")
-        battery_data = r.mapping(data["battery"], battery_ctx)
-        battery_values.update(r.read_fields(Battery, battery_data, battery_ctx))
-        r.construct(Battery, battery_values, battery_data, battery_ctx)
-    return limit_values, battery_values
+                base: Mapping[str, Any]) -> dict[str, Any]:
+    """Limits, battery, camera and body of a robot (or robot_defaults) mapping, over ``base``."""
+    out: dict[str, Any] = {
+        "limits": dict(base.get("limits", {})), "battery": dict(base.get("battery", {})),
+        "camera": dict(base.get("camera", {})), "body": base.get("body", "unicycle"),
+    }
+    out["limits"].update(r.read_fields(UnicycleLimits, data, ctx, extra=(*extra, *_BODY_KEYS)))
+    for key, cls in (("battery", Battery), ("camera", PanCamera)):
+        if key in data:
+            sub_ctx = ctx.key(key)
+            sub = r.mapping(data[key], sub_ctx)
+            out[key].update(r.read_fields(cls, sub, sub_ctx))
+            r.construct(cls, out[key], sub, sub_ctx)
+    if "body" in data:
+        out["body"] = r.choice(data["body"], BODIES, ctx.key("body"))
+    return out
 
 
 def _robots(data: Mapping[str, Any], ctx: r.Context) -> tuple[RobotSpec, ...]:
     defaults_ctx = ctx.key("robot_defaults")
     raw_defaults = r.mapping(data.get("robot_defaults") or {}, defaults_ctx)
-    d_limits, d_battery = _robot_body(raw_defaults, defaults_ctx, extra=(), base={})
-    r.construct(UnicycleLimits, d_limits, raw_defaults, defaults_ctx)
+    defaults = _robot_body(raw_defaults, defaults_ctx, extra=(), base={})
+    r.construct(UnicycleLimits, defaults["limits"], raw_defaults, defaults_ctx)
     if "robots" not in data:
         raise ctx.key("robots").fail("missing required key (expected a list of robots)")
     robots = []
     for i, item in enumerate(r.sequence(data["robots"], ctx.key("robots"), min_len=1)):
         rc = ctx.key("robots").item(i)
         item = r.mapping(item, rc)
-        limits, battery = _robot_body(
-            item, rc, extra=ROBOT_POSE_KEYS, base={"limits": d_limits, "battery": d_battery}
-        )
+        own = _robot_body(item, rc, extra=ROBOT_POSE_KEYS, base=defaults)
         if "position" not in item:
             raise rc.key("position").fail("missing required key (expected a point [x, y])")
         position = r.convert(item["position"], "point", False, rc.key("position"), degrees=False)
@@ -319,8 +292,12 @@ def _robots(data: Mapping[str, Any], ctx: r.Context) -> tuple[RobotSpec, ...]:
                 raise rc.key(key).error("a finite angle in degrees", item[key])
         robots.append(RobotSpec(
             position=position, heading=heading, pan=pan,
-            limits=r.construct(UnicycleLimits, limits, item, rc),
-            battery=r.construct(Battery, battery, item.get("battery", {}), rc.key("battery")),
+            limits=r.construct(UnicycleLimits, own["limits"], item, rc),
+            battery=r.construct(Battery, own["battery"], item.get("battery", {}),
+                                rc.key("battery")),
+            camera=r.construct(PanCamera, own["camera"], item.get("camera", {}),
+                               rc.key("camera")),
+            body=own["body"],
         ))
     return tuple(robots)
 
@@ -356,23 +333,6 @@ class PerceptionSpec:
     localization: str = "perfect"
     beacons: tuple[tuple[float, float], ...] = ()
     localizer: LocalizerParams = field(default_factory=LocalizerParams)
-
-    def make_estimator(self) -> Any:
-        """A fresh target estimator (a new one per simulator: it keeps tracks)."""
-        if self.targets == "perfect":
-            return make_target_estimator("perfect")
-        est = make_target_estimator("kalman", sensor=self.sensor, tracker=self.tracker)
-        if self.observers:
-            from ..sim.perception_hooks import WithFixedObservers
-
-            return WithFixedObservers(est, self.observers)
-        return est
-
-    def make_localizer(self) -> Any:
-        """A fresh robot localizer."""
-        if self.localization == "perfect":
-            return make_localizer("perfect")
-        return make_localizer("beacon", beacons=self.beacons, params=self.localizer)
 
     def to_dict(self) -> dict[str, Any]:
         """A JSON-able summary for trace metadata."""
@@ -482,6 +442,10 @@ def parse_scenario(data: Any, *, file: str, source: str | None = None,
     """
     ctx = r.Context(file)
     data = r.mapping(data, ctx)
+    if "planner" in data:  # the section of earlier versions: one planning concept now
+        raise ctx.key("planner").fail(
+            "the planner section is now part of policy: write policy: {kind: paper, "
+            "threshold: ..., assignment: ..., hysteresis: ...}")
     r.reject_unknown(data, TOP_KEYS, ctx)
     name = r.convert(data.get("name", default_name), "str", False, ctx.key("name"), degrees=False)
     description = r.convert(data.get("description", ""), "str", False, ctx.key("description"),
@@ -494,7 +458,6 @@ def parse_scenario(data: Any, *, file: str, source: str | None = None,
             raise ctx.key(key).fail("missing required key (expected a mapping)")
     sim = r.read_dataclass(SimConfig, data["sim"], ctx.key("sim"))
     view = r.read_dataclass(ViewSpec, data["view"], ctx.key("view"), angles=VIEW_ANGLES)
-    planner = r.read_dataclass(PlannerOptions, data.get("planner") or {}, ctx.key("planner"))
     controller = _controller(data.get("controller"), ctx.key("controller"))
     robots = _robots(data, ctx)
     world = parse_world_sections(data, ctx, robots=robots, dt=sim.dt)
@@ -509,8 +472,8 @@ def parse_scenario(data: Any, *, file: str, source: str | None = None,
     )
     return Scenario(
         name=name, description=description.strip(), source=source or file, seed=seed,
-        sim=sim, view=view, planner=planner, controller=controller, robots=robots,
-        targets=targets, policy=_policy(data.get("policy"), ctx.key("policy")), **world,
+        sim=sim, view=view, policy=_policy(data.get("policy"), ctx.key("policy")),
+        controller=controller, robots=robots, targets=targets, **world,
         perception=_perception(data.get("perception"), ctx.key("perception"),
                                traffic=world["traffic"] is not None),
     )

@@ -10,14 +10,14 @@
 from __future__ import annotations
 
 from .assignment import (
-    AssignmentPolicy,
     AssignmentProblem,
-    EnergyPolicy,
-    GreedyPolicy,
-    HungarianPolicy,
-    make_policy,
-    policy_names,
-    register_policy,
+    AssignmentRule,
+    EnergyRule,
+    GreedyRule,
+    HungarianRule,
+    assignment_rule_names,
+    make_assignment_rule,
+    register_assignment_rule,
 )
 from .base import Plan
 from .grouping import (
@@ -35,18 +35,18 @@ __all__ = [
     "GROUPING_METHODS",
     "PRIORITY",
     "TIE_BREAK",
-    "AssignmentPolicy",
     "AssignmentProblem",
-    "EnergyPolicy",
-    "GreedyPolicy",
+    "AssignmentRule",
+    "EnergyRule",
+    "GreedyRule",
     "Grouping",
-    "HungarianPolicy",
+    "HungarianRule",
     "Plan",
     "Planner",
+    "assignment_rule_names",
     "group_targets",
     "incumbents",
-    "make_policy",
+    "make_assignment_rule",
     "pair_distance_bound",
-    "policy_names",
-    "register_policy",
+    "register_assignment_rule",
 ]

@@ -18,8 +18,8 @@ from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
 from .._validate import FloatArray
-from ..evaluation import ViewSpec, evaluate
-from ..placement import optimal_positions
+from ..evaluation import ViewSpec
+from ..placement import front_optima, optimal_positions
 from . import _pair_bound
 
 IntArray = NDArray[np.int64]
@@ -53,14 +53,10 @@ def singleton_goals(targets: FloatArray, spec: ViewSpec) -> tuple[FloatArray, Fl
     """Closed-form optimum of one target: straight in front of it (eq. 4).
 
     The distance is ``d_opt``, or ``max_range`` when that is shorter (eq. 1
-    grows towards ``d_opt`` and the facing term is 1 all along that ray).
-    Returns goals (K, 2) and scores (K,).
+    grows towards ``d_opt`` and the facing term is 1 all along that ray); see
+    :func:`frontview.placement.front_optima`. Returns goals (K, 2) and scores (K,).
     """
-    dist = spec.d_opt if spec.max_range is None else min(spec.d_opt, spec.max_range)
-    psi = targets[:, 2] + spec.facing_offset
-    goals = targets[:, :2] + dist * np.stack([np.cos(psi), np.sin(psi)], axis=-1)
-    scores = np.asarray(evaluate(goals, targets, spec), dtype=np.float64).reshape(-1)
-    return goals, scores
+    return front_optima(targets, spec)
 
 
 @dataclass

@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
+from ..errors import ParameterError
 from ..evaluation import ViewSpec, evaluate
 from ..placement import UNIQUE_RTOL, optimal_positions
 from ._exact import _MIN_SPAN, _QMAX, _SUM_SPAN
@@ -249,7 +250,7 @@ def naive_plan(
         rows, cols = linear_sum_assignment(cost.reshape(len(pos), len(served)))
         assignment[np.asarray(served)[cols]] = rows
     else:
-        raise ValueError(f"naive_plan supports policy 'greedy' or 'hungarian', got {policy!r}")
+        raise ParameterError(f"naive_plan supports policy 'greedy' or 'hungarian', got {policy!r}")
     return Plan(groups=tuple(groups), goals=goals, scores=scores, unique=unique,
                 assignment=assignment, n_robots=len(pos), n_targets=k,
                 exact=exact, policy=policy)

@@ -7,7 +7,8 @@ there (step 3). Robots without a task are *released* (the simulator stops them).
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -17,7 +18,7 @@ from numpy.typing import NDArray
 from .._validate import FloatArray
 from ..errors import PlanningError
 
-__all__ = ["Plan"]
+__all__ = ["MAX_PLAN_SIZE", "Plan"]
 
 IntArray = NDArray[np.int64]
 BoolArray = NDArray[np.bool_]
@@ -187,29 +188,137 @@ class Plan:
     def from_dict(cls, data: Mapping[str, Any]) -> Plan:
         """Rebuild a plan from :meth:`to_dict` output (derived keys are ignored).
 
+        Every field is checked before anything is allocated: counts are integers
+        in ``[0, MAX_PLAN_SIZE]``, group entries integers in ``[0, n_targets)``,
+        goals and scores finite numbers.
+
         Raises
         ------
         PlanningError
-            If a required key is missing or the fields are inconsistent.
+            If a required key is missing or a field is malformed or inconsistent;
+            the message names the field (``plan.groups[1][0]``) and its value.
+
+        Examples
+        --------
+        >>> try:
+        ...     Plan.from_dict({"groups": [[0]], "goals": [[0, 2]], "scores": [1.0],
+        ...                     "assignment": [0], "n_robots": 10**12, "n_targets": 1})
+        ... except PlanningError as exc:
+        ...     print(exc)
+        plan.n_robots must be an integer in [0, 1000000], got 1000000000000
         """
+        if not isinstance(data, Mapping):
+            raise PlanningError(f"plan must be an object, got {_show(data)}")
         required = ("groups", "goals", "scores", "assignment", "n_robots", "n_targets")
         missing = [k for k in required if k not in data]
         if missing:
             raise PlanningError(f"plan is missing key(s) {missing}")
-        groups: Sequence[Sequence[int]] = data["groups"]
-        try:
-            return cls(
-                groups=tuple(tuple(int(t) for t in g) for g in groups),
-                goals=np.asarray(data["goals"], dtype=np.float64),
-                scores=data["scores"],
-                unique=data.get("unique", [True] * len(groups)),
-                assignment=data["assignment"],
-                n_robots=int(data["n_robots"]),
-                n_targets=int(data["n_targets"]),
-                exact=bool(data.get("exact", True)),
-                policy=str(data.get("policy", "")),
+        n_robots = _count(data["n_robots"], "plan.n_robots")
+        n_targets = _count(data["n_targets"], "plan.n_targets")
+        groups = _list(data["groups"], "plan.groups")
+        n_groups = len(groups)
+        if n_groups > max(n_targets, 0):
+            raise PlanningError(
+                f"plan.groups has {n_groups} groups for {n_targets} targets"
             )
-        except (TypeError, ValueError) as exc:
-            if isinstance(exc, PlanningError):
-                raise
-            raise PlanningError(f"plan has a malformed field: {exc}") from exc
+        parsed = []
+        for g, members in enumerate(groups):
+            row = _list(members, f"plan.groups[{g}]")
+            parsed.append(tuple(_index(t, f"plan.groups[{g}][{i}]", n_targets)
+                                for i, t in enumerate(row)))
+        goals = _list(data["goals"], "plan.goals", length=n_groups)
+        goal_rows = []
+        for g, p in enumerate(goals):
+            point = _list(p, f"plan.goals[{g}]", length=2)
+            goal_rows.append([_real(v, f"plan.goals[{g}][{i}]") for i, v in enumerate(point)])
+        scores = [_real(v, f"plan.scores[{g}]")
+                  for g, v in enumerate(_list(data["scores"], "plan.scores", length=n_groups))]
+        unique_raw = data.get("unique", [True] * n_groups)
+        unique = []
+        for g, v in enumerate(_list(unique_raw, "plan.unique", length=n_groups)):
+            if not isinstance(v, (bool, np.bool_)):
+                raise PlanningError(f"plan.unique[{g}] must be true or false, got {_show(v)}")
+            unique.append(bool(v))
+        assignment = [
+            _index(v, f"plan.assignment[{g}]", n_robots, allow_none=True)
+            for g, v in enumerate(_list(data["assignment"], "plan.assignment", length=n_groups))
+        ]
+        exact = data.get("exact", True)
+        if not isinstance(exact, (bool, np.bool_)):
+            raise PlanningError(f"plan.exact must be true or false, got {_show(exact)}")
+        policy = data.get("policy", "")
+        if not isinstance(policy, str):
+            raise PlanningError(f"plan.policy must be a string, got {_show(policy)}")
+        return cls(
+            groups=tuple(parsed),
+            goals=np.asarray(goal_rows, dtype=np.float64).reshape(n_groups, 2),
+            scores=np.asarray(scores, dtype=np.float64),
+            unique=np.asarray(unique, dtype=bool),
+            assignment=np.asarray(assignment, dtype=np.int64),
+            n_robots=n_robots,
+            n_targets=n_targets,
+            exact=bool(exact),
+            policy=policy,
+        )
+
+
+MAX_PLAN_SIZE = 1_000_000
+"""Most robots and targets a plan read by :meth:`Plan.from_dict` may name."""
+
+
+def _show(value: Any) -> str:
+    from .._validate import shown
+
+    return shown(value)
+
+
+def _list(value: Any, name: str, *, length: int | None = None) -> list[Any]:
+    if isinstance(value, tuple):
+        value = list(value)
+    if not isinstance(value, list):
+        raise PlanningError(f"{name} must be a list, got {_show(value)}")
+    if length is not None and len(value) != length:
+        raise PlanningError(f"{name} must have {length} entries, got {len(value)}")
+    return value
+
+
+def _integer(value: Any) -> int | None:
+    """``value`` as an int if it is an integer (or an integral float), else None."""
+    if isinstance(value, (bool, np.bool_)):
+        return None
+    if isinstance(value, (int, np.integer)):
+        return int(value)
+    if isinstance(value, (float, np.floating)) and math.isfinite(value) and value == int(value):
+        return int(value)
+    return None
+
+
+def _count(value: Any, name: str) -> int:
+    n = _integer(value)
+    if n is None or not 0 <= n <= MAX_PLAN_SIZE:
+        raise PlanningError(
+            f"{name} must be an integer in [0, {MAX_PLAN_SIZE}], got {_show(value)}"
+        )
+    return n
+
+
+def _index(value: Any, name: str, n: int, *, allow_none: bool = False) -> int:
+    i = _integer(value)
+    low = -1 if allow_none else 0
+    if i is None or not low <= i < n:
+        what = f"-1 or an integer in [0, {n})" if allow_none else f"an integer in [0, {n})"
+        raise PlanningError(f"{name} must be {what}, got {_show(value)}")
+    return i
+
+
+def _real(value: Any, name: str) -> float:
+    ok = isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(
+        value, (bool, np.bool_)
+    )
+    try:
+        number = float(value) if ok else math.nan
+    except OverflowError:
+        number = math.nan
+    if not math.isfinite(number):
+        raise PlanningError(f"{name} must be a finite number, got {_show(value)}")
+    return number

@@ -31,13 +31,13 @@ from scipy.sparse import coo_matrix, csr_matrix
 from scipy.sparse.csgraph import connected_components
 
 from .._validate import FloatArray, as_points
-from ..errors import InputShapeError, PlanningError
+from ..errors import InputShapeError, PlanningError, UnknownNameError
 from ..evaluation import ViewSpec
 from ..placement import UNIQUE_RTOL, PlacementBatch, optimal_positions
 from ._exact import EXACT_MAX, solve_blocks
 from ._merge import merge_groups
 from ._oracle import BoolArray, IntArray, Oracle, PairTable
-from .assignment import AssignmentPolicy, assign_nearby, make_policy
+from .assignment import AssignmentRule, assign_nearby, make_assignment_rule
 from .base import Plan
 from .grouping import Grouping, as_targets, group_targets, validate_grouping_options
 
@@ -155,10 +155,10 @@ class Planner:
     threshold : float, optional
         Minimum acceptable evaluation of a camera watching a group, in (0, 1];
         the paper uses 0.5.
-    assignment : str or AssignmentPolicy, optional
+    assignment : str or AssignmentRule, optional
         Step-3 policy: ``"greedy"`` (default, the paper's rule),
         ``"hungarian"``, ``"energy"``, or a policy instance with options
-        (e.g. ``EnergyPolicy(weight=2.0)``).
+        (e.g. ``EnergyRule(weight=2.0)``).
     hysteresis : float, optional
         Relative margin in [0, 1): a robot keeps its group unless a switch
         saves more than this fraction of its cost (default 0.2).
@@ -181,7 +181,7 @@ class Planner:
 
     Attributes
     ----------
-    policy : AssignmentPolicy
+    policy : AssignmentRule
         The resolved step-3 policy.
 
     Examples
@@ -202,14 +202,14 @@ class Planner:
     spec: ViewSpec
     _: KW_ONLY
     threshold: float = 0.5
-    assignment: str | AssignmentPolicy = "greedy"
+    assignment: str | AssignmentRule = "greedy"
     hysteresis: float = 0.2
     hysteresis_distance: float = 0.0
     grouping: str = "auto"
     exact_limit: int = 8
     unique_rtol: float = UNIQUE_RTOL
     placer: Placer | None = None
-    policy: AssignmentPolicy = field(init=False, repr=False, compare=False)
+    policy: AssignmentRule = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.spec, ViewSpec):
@@ -232,16 +232,16 @@ class Planner:
             raise PlanningError(
                 f"Planner.placer must be a placement function or None, got {self.placer!r}"
             )
-        if isinstance(self.assignment, AssignmentPolicy):
+        if isinstance(self.assignment, AssignmentRule):
             policy = self.assignment
         elif isinstance(self.assignment, str):
             try:
-                policy = make_policy(self.assignment)
-            except PlanningError as exc:
+                policy = make_assignment_rule(self.assignment)
+            except (PlanningError, UnknownNameError) as exc:
                 raise PlanningError(f"Planner.assignment: {exc}") from None
         else:
             raise PlanningError(
-                f"Planner.assignment must be a policy name or an AssignmentPolicy, "
+                f"Planner.assignment must be a policy name or an AssignmentRule, "
                 f"got {self.assignment!r}"
             )
         object.__setattr__(self, "policy", policy)

@@ -20,6 +20,9 @@ import numpy as np
 
 from .._io import atomic_path
 from .._validate import FloatArray
+from ..errors import ParameterError, ScenarioError
+from ..evaluation import ViewSpec
+from ..world.region import Region
 
 __all__ = ["TRACE_ARRAYS", "Trace"]
 
@@ -43,8 +46,13 @@ TRACE_ARRAYS = (
     "targets_estimated",
 )
 
-#: arrays a trace file may lack (written by older versions); see :meth:`Trace.load`
-OPTIONAL_ARRAYS = ("active", "robots_estimated", "targets_estimated")
+#: arrays a trace may lack: older files, and the reference quantities before
+#: :func:`frontview.metrics.with_reference` computes them; see :meth:`Trace.load`
+OPTIONAL_ARRAYS = ("active", "robots_estimated", "targets_estimated", "single_camera_best",
+                   "single_camera_goal")
+
+#: meta_json keys that are typed fields of a :class:`Trace`
+_TYPED_META = ("spec", "world", "threshold")
 
 
 @dataclass(frozen=True, kw_only=True, repr=False)
@@ -71,11 +79,13 @@ class Trace:
     target_eval : ndarray, shape (T, K)
         Eq. (3) of target k from its observer's actual pose; 0 when unobserved,
         NaN while absent. In a world, 0 where the line of sight is blocked.
-    single_camera_best : ndarray, shape (T,)
+    single_camera_best : ndarray, shape (T,), or None
         The best evaluation one camera could have of all targets at once
         (eq. 5 at the optimum of eq. 4): the top plots of Figs. 5 and 7. NaN
-        when not computed (more targets than the simulator's limit).
-    single_camera_goal : ndarray, shape (T, 2)
+        where not computed (more targets than the limit). A reference
+        quantity: :func:`frontview.metrics.with_reference` computes it (None
+        before; :func:`frontview.scenario.simulate` returns traces with it).
+    single_camera_goal : ndarray, shape (T, 2), or None
         Where that camera would stand (the small circles of Figs. 4 and 6).
     energy : ndarray, shape (T, M)
         Cumulative energy used, J.
@@ -99,10 +109,16 @@ class Trace:
         absent. At a planning step it is compared with the truth by
         :func:`frontview.metrics.target_position_rmse`. Default (and with
         perfect perception at the planning steps) ``targets``.
+    spec : ViewSpec
+        The evaluation model the run was scored with.
+    world : Region or None
+        The region S of the run; None: the open plane.
+    threshold : float
+        The evaluation that counts as a good view (the policy's threshold;
+        default 0.5, the paper's).
     meta : dict
-        JSON-able description: scenario name, ``dt``, ``plan_dt``,
-        ``threshold``, the view spec, controller, seed and so on; in a world
-        also ``world`` (:meth:`frontview.world.Region.to_mapping`) and
+        JSON-able description of the rest: scenario name, ``dt``, ``plan_dt``,
+        policy, controller, bodies, seed and so on; in a world also
         ``navigation`` (the robots' ``radius`` and the navigator's settings).
     """
 
@@ -113,8 +129,6 @@ class Trace:
     observer: np.ndarray
     camera_eval: FloatArray
     target_eval: FloatArray
-    single_camera_best: FloatArray
-    single_camera_goal: FloatArray
     energy: FloatArray
     distance: FloatArray
     available: np.ndarray
@@ -122,6 +136,11 @@ class Trace:
     active: np.ndarray | None = None
     robots_estimated: FloatArray | None = None
     targets_estimated: FloatArray | None = None
+    single_camera_best: FloatArray | None = None
+    single_camera_goal: FloatArray | None = None
+    spec: ViewSpec = field(default_factory=lambda: ViewSpec(1.0, 0.2))
+    world: Region | None = None
+    threshold: float = 0.5
     meta: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -134,26 +153,32 @@ class Trace:
             object.__setattr__(self, "robots_estimated", np.asarray(self.robots)[..., :3].copy())
         if self.targets_estimated is None:
             object.__setattr__(self, "targets_estimated", np.array(self.targets, copy=True))
+        if not isinstance(self.spec, ViewSpec):
+            raise ParameterError(f"Trace.spec must be a ViewSpec, got {self.spec!r}")
+        if self.world is not None and not isinstance(self.world, Region):
+            raise ParameterError(f"Trace.world must be a Region or None, got {self.world!r}")
         for name in TRACE_ARRAYS:
             if name == "plan_times":
                 continue
             arr = getattr(self, name)
+            if arr is None and name in OPTIONAL_ARRAYS:
+                continue
             if not isinstance(arr, np.ndarray) or len(arr) != n_t:
-                raise ValueError(
+                raise ParameterError(
                     f"Trace.{name} must be an array with {n_t} samples, got shape "
                     f"{np.shape(arr)}"
                 )
         want = np.shape(self.targets)[:2]
         act = np.asarray(self.active)
         if act.shape != want or act.dtype != bool:
-            raise ValueError(
+            raise ParameterError(
                 f"Trace.active must be a bool array of shape {want}, got "
                 f"{act.dtype} of shape {act.shape}"
             )
         for name, like in (("robots_estimated", (*np.shape(self.robots)[:2], 3)),
                            ("targets_estimated", np.shape(self.targets))):
             if np.shape(getattr(self, name)) != tuple(like):
-                raise ValueError(f"Trace.{name} must have shape {tuple(like)}, got "
+                raise ParameterError(f"Trace.{name} must have shape {tuple(like)}, got "
                                  f"{np.shape(getattr(self, name))}")
 
     @property
@@ -171,22 +196,6 @@ class Trace:
         """:attr:`active` as an array (never None), shape (T, K)."""
         return np.asarray(self.active, dtype=bool)
 
-    @property
-    def world(self) -> Any:
-        """The :class:`frontview.world.Region` the run took place in, or None (open plane)."""
-        data = self.meta.get("world")
-        if data is None:
-            return None
-        from ..world.region import Region
-
-        return Region.from_mapping(data, where="meta.world")
-
-    @property
-    def threshold(self) -> float:
-        """The planner's evaluation threshold (``meta["threshold"]``, default 0.5)."""
-        value = self.meta.get("threshold")
-        return 0.5 if value is None else float(value)
-
     def __len__(self) -> int:
         return len(self.t)
 
@@ -199,18 +208,38 @@ class Trace:
         )
 
     def arrays(self) -> dict[str, np.ndarray]:
-        """The array fields by name."""
-        return {name: getattr(self, name) for name in TRACE_ARRAYS}
+        """The array fields by name (those that are None left out)."""
+        return {name: getattr(self, name) for name in TRACE_ARRAYS
+                if getattr(self, name) is not None}
 
-    def equals(self, other: Trace) -> bool:
-        """Whether every array (NaN equal to NaN) and the metadata are identical."""
-        if self.meta != other.meta:
+    def same_arrays(self, other: Trace) -> bool:
+        """Whether every array of both is identical (NaN equal to NaN), bit for bit."""
+        mine, theirs = self.arrays(), other.arrays()
+        if mine.keys() != theirs.keys():
             return False
         return all(
             a.shape == b.shape and a.dtype == b.dtype
             and np.array_equal(a, b, equal_nan=a.dtype.kind == "f")
-            for a, b in zip(self.arrays().values(), other.arrays().values(), strict=True)
+            for a, b in ((mine[n], theirs[n]) for n in mine)
         )
+
+    def equals(self, other: Trace) -> bool:
+        """Whether the arrays, spec, world, threshold and metadata are all identical."""
+        return (self.meta == other.meta and self.spec == other.spec
+                and self.threshold == other.threshold
+                and _world_dict(self.world) == _world_dict(other.world)
+                and self.same_arrays(other))
+
+    def _meta_json(self) -> dict[str, Any]:
+        spec = self.spec
+        return {
+            **self.meta,
+            "spec": {"d_opt": spec.d_opt, "sigma": spec.sigma,
+                     "facing_offset": spec.facing_offset, "fov": spec.fov,
+                     "max_range": spec.max_range},
+            "world": _world_dict(self.world),
+            "threshold": self.threshold,
+        }
 
     def save(self, path: str | os.PathLike[str]) -> None:
         """Write the trace to ``path`` as a compressed ``.npz``, atomically.
@@ -219,7 +248,7 @@ class Trace:
         no pickles.
         """
         payload: dict[str, Any] = dict(self.arrays())
-        payload["meta_json"] = np.array(json.dumps(self.meta, sort_keys=True))
+        payload["meta_json"] = np.array(json.dumps(self._meta_json(), sort_keys=True))
         with atomic_path(path) as tmp, open(tmp, "wb") as fh:
             np.savez_compressed(fh, **payload)
 
@@ -246,10 +275,16 @@ class Trace:
             missing = [n for n in (*TRACE_ARRAYS, "meta_json")
                        if n not in data.files and n not in OPTIONAL_ARRAYS]
             if missing:
-                raise ValueError(f"{os.fspath(path)} is not a frontview trace: missing {missing}")
+                raise ScenarioError(
+                    f"{os.fspath(path)} is not a frontview trace: missing {missing}")
             arrays = {name: data[name] for name in TRACE_ARRAYS if name in data.files}
             meta = json.loads(str(data["meta_json"]))
-        return cls(**arrays, meta=meta)
+        typed = {key: meta.pop(key, None) for key in _TYPED_META}
+        spec = ViewSpec(**typed["spec"]) if typed["spec"] else ViewSpec(1.0, 0.2)
+        world = (None if typed["world"] is None
+                 else Region.from_mapping(typed["world"], where=f"{os.fspath(path)}: world"))
+        threshold = 0.5 if typed["threshold"] is None else float(typed["threshold"])
+        return cls(**arrays, spec=spec, world=world, threshold=threshold, meta=meta)
 
 
 def _example_trace() -> Trace:
@@ -268,5 +303,10 @@ def _example_trace() -> Trace:
         distance=np.zeros((2, 1)),
         available=np.ones((2, 1), dtype=bool),
         plan_times=np.array([0.0]),
-        meta={"name": "example", "threshold": 0.5},
+        spec=ViewSpec(2.0, 0.4),
+        meta={"name": "example"},
     )
+
+
+def _world_dict(world: Region | None) -> Any:
+    return None if world is None else world.to_mapping()

@@ -1,22 +1,30 @@
 """The simulator in a region S: navigation, occlusion-aware evaluation and idle policies.
 
-With a :class:`~frontview.world.Region`, :class:`frontview.sim.Simulator`
+With a :class:`~frontview.world.Region`, :class:`frontview.sim.Simulation`
 delegates three things to this module; without one nothing here runs and the
 open-plane behaviour is unchanged.
 
 Driving (:class:`WorldDriver`)
     Robots are discs of radius ``navigation.radius``. Every step the
     :class:`~frontview.world.Navigator` plans roadmap paths to the goals that
-    changed and returns velocities that keep every pair at least ``2 radius``
-    apart and every robot ``radius`` from every wall and obstacle, *for
-    straight motion at that velocity over the step*. The robots are moved
-    exactly so (``p += v dt``): the navigator's velocity replaces the tracking
-    controller's command, because a unicycle's arcs, its heading lag and its
-    acceleration ramps would void that guarantee. The body heading then turns
-    towards the direction of travel at ``max_turn_rate`` (it is drawn and
-    costs energy; the camera pans independently, the paper's holonomic
-    pointing), speeds obey ``max_speed``, and acceleration limits are not
-    modelled. An empty battery stops a robot on the spot; the others avoid it.
+    changed and returns velocity references inside each robot's step-safety
+    half-planes (:func:`frontview.world.safe_velocities`): moving straight at
+    them keeps every pair at least ``2 radius`` apart and every robot
+    ``radius`` from every wall. Each body tracks its reference within its own
+    limits (:meth:`frontview.bodies.RobotBody.to_velocity`). A ``disc`` moves
+    exactly at it, so the guarantee holds as it is. A ``unicycle`` moves on an
+    arc, lags in heading and ramps its speed, so its actual step is checked:
+    the arc lies in the triangle of its start, its end and the apex of its end
+    tangents, and the step is safe when the end and the apex lie in the
+    step-safety set (a convex set of displacements, safe at every point:
+    :func:`frontview.world.step_is_safe`). A unicycle whose step fails the
+    check makes an emergency stop instead: it stays where it is, with its
+    speeds set to zero. **What the guarantee assumes**: robots start apart
+    and clear of walls; an emergency stop takes effect within one step (as
+    the motor cut of an empty battery does; the acceleration limits do not
+    bound it); every robot's arc turns by less than ``pi`` in a step. An
+    empty battery stops a robot on the spot; the others avoid it. Commands
+    that outside code overrides are checked the same way, whatever the body.
 
 Evaluation
     A target counts as seen by its observer only with a clear line of sight
@@ -40,78 +48,26 @@ Idle robots (:class:`IdlePolicy`)
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-from .._validate import FloatArray, non_negative, positive
+from .._validate import FloatArray
+from ..config import DEFAULT_RADIUS, IdlePolicy
 from ..dynamics.unicycle import UnicycleLimits
+from ..errors import ScenarioError
 from ..evaluation import ViewSpec
+from ..world.avoidance import step_is_safe
 from ..world.navigation import NavigationParams, Navigator
 from ..world.occupancy import OccupancyMap
 from ..world.region import Region
+from .team import Team
 
-__all__ = ["DEFAULT_RADIUS", "IDLE_POLICIES", "IdlePolicy", "WorldDriver", "default_navigation"]
-
-DEFAULT_RADIUS = 0.05
-"""Robot radius without a ``navigation`` setting, m: half the diagonal of a 7 cm Millibot."""
-
-IDLE_POLICIES = ("stop", "busy-paths")
-"""What released robots do in a world (see the module docstring)."""
+__all__ = ["WorldDriver", "default_navigation"]
 
 _TWO_PI = 2.0 * math.pi
-_MOVING = 1e-9  # m/s below which a robot's heading stays put
-
-
-@dataclass(frozen=True, kw_only=True)
-class IdlePolicy:
-    """What robots without a task do (see the module docstring).
-
-    Parameters
-    ----------
-    kind : {"stop", "busy-paths"}
-        Default ``"stop"``.
-    cell : float
-        Occupancy grid cell, m (> 0); default 0.5.
-    decay : float
-        Factor on the old counts at every planning step, in (0, 1]; default 1
-        (remember everything).
-    min_spacing : float or None
-        Least distance between two waiting spots, m; default ``d_opt``.
-    warmup : int
-        Target estimates the map must hold before robots are sent to it (>= 0);
-        default 10.
-
-    Examples
-    --------
-    >>> IdlePolicy(kind="busy-paths", cell=0.25)
-    IdlePolicy(kind='busy-paths', cell=0.25, decay=1.0, min_spacing=None, warmup=10)
-    >>> IdlePolicy(kind="wander")
-    Traceback (most recent call last):
-    ...
-    ValueError: IdlePolicy.kind must be one of ('stop', 'busy-paths'), got 'wander'
-    """
-
-    kind: str = "stop"
-    cell: float = 0.5
-    decay: float = 1.0
-    min_spacing: float | None = None
-    warmup: int = 10
-
-    def __post_init__(self) -> None:
-        if self.kind not in IDLE_POLICIES:
-            raise ValueError(f"IdlePolicy.kind must be one of {IDLE_POLICIES}, got {self.kind!r}")
-        positive("IdlePolicy", "cell", self.cell)
-        positive("IdlePolicy", "decay", self.decay)
-        if self.decay > 1:
-            raise ValueError(f"IdlePolicy.decay must be in (0, 1], got {self.decay!r}")
-        if self.min_spacing is not None:
-            positive("IdlePolicy", "min_spacing", self.min_spacing)
-        if not isinstance(self.warmup, int) or isinstance(self.warmup, bool):
-            raise TypeError(f"IdlePolicy.warmup must be an int, got {self.warmup!r}")
-        non_negative("IdlePolicy", "warmup", self.warmup)
 
 
 def default_navigation(limits: UnicycleLimits, dt: float) -> NavigationParams:
@@ -159,13 +115,14 @@ class WorldDriver:
             if idle.kind == "busy-paths" else None
         )
         self._seen = 0
+        self.emergency_stops = 0
 
     def _check_start(self, p: FloatArray) -> None:
         r = self.params.radius
         free = np.asarray(self.world.is_free(p, clearance=r))
         if not free.all():
             i = int(np.flatnonzero(~free)[0])
-            raise ValueError(
+            raise ScenarioError(
                 f"robots[{i}] starts at {p[i].tolist()}, not {r} m clear of walls and "
                 "obstacles (navigation.radius)"
             )
@@ -173,7 +130,7 @@ class WorldDriver:
         np.fill_diagonal(gap, np.inf)
         if len(p) > 1 and gap.min() < 2 * r:
             a, b = (int(x) for x in np.unravel_index(int(np.argmin(gap)), gap.shape))
-            raise ValueError(
+            raise ScenarioError(
                 f"robots[{min(a, b)}] and robots[{max(a, b)}] start {gap[a, b]:.4g} m apart, "
                 f"closer than 2 * navigation.radius = {2 * r}"
             )
@@ -190,6 +147,7 @@ class WorldDriver:
                 "goal_tolerance": prm.goal_tolerance, "max_neighbors": prm.max_neighbors,
                 "max_edges": prm.max_edges,
             },
+            "emergency_stops": self.emergency_stops,
             "idle": {
                 "kind": self.idle.kind, "cell": self.idle.cell, "decay": self.idle.decay,
                 "min_spacing": self.idle.min_spacing, "warmup": self.idle.warmup,
@@ -253,12 +211,27 @@ class WorldDriver:
         return out
 
     def step(
-        self, state: FloatArray, goals: FloatArray, alive: np.ndarray, dt: float
+        self, state: FloatArray, goals: FloatArray, alive: np.ndarray, dt: float, team: Team,
+        override: FloatArray | None = None,
     ) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Move the team one step towards ``goals`` (NaN: hold) without collisions.
 
-        Returns the new body states ``(M, 5)``, and the distance driven and
-        angle turned by each robot in the step.
+        Parameters
+        ----------
+        state : ndarray, shape (M, 5)
+        goals : ndarray, shape (M, 2)
+        alive : ndarray of bool, shape (M,)
+        dt : float
+        team : Team
+            The bodies that track the navigator's velocities.
+        override : ndarray, shape (M, 2), optional
+            Body commands that replace the tracking of some robots (NaN rows: none).
+
+        Returns
+        -------
+        state, distance, turned
+            The new body states ``(M, 5)``, and the distance driven and angle
+            turned by each robot in the step.
         """
         p = state[:, :2]
         target = np.where(np.isnan(goals), self.hold, goals)
@@ -267,15 +240,40 @@ class WorldDriver:
         v = self.navigator.step(p, max_speed=self.vmax)
         v[~alive] = 0.0
         self.navigator.velocities[~alive] = 0.0
-        out = state.copy()
-        out[:, :2] = p + v * dt
-        speed = np.hypot(v[:, 0], v[:, 1])
-        heading = state[:, 2]
-        want = np.arctan2(v[:, 1], v[:, 0])
-        delta = np.remainder(want - heading + math.pi, _TWO_PI) - math.pi
-        limit = self.turn_rate * dt
-        turn = np.where(speed > _MOVING, np.clip(delta, -limit, limit), 0.0)
-        out[:, 2] = np.remainder(heading + turn + math.pi, _TWO_PI) - math.pi
-        out[:, 3] = speed
-        out[:, 4] = turn / dt
-        return out, speed * dt, np.abs(turn)
+        command = team.to_velocity(state, v, dt)
+        check = ~team.exact_velocity
+        if override is not None:
+            rows = ~np.isnan(override[:, 0])
+            command = np.where(rows[:, None], override, command)
+            check = check | rows
+        out, moved, turned = team.step(state, command, dt, ~alive)
+        if check.any():
+            out, moved, turned = self._emergency_stops(state, out, moved, turned, check, dt)
+            self.navigator.velocities = (out[:, :2] - p) / dt
+        return out, moved, turned
+
+    def _emergency_stops(
+        self, state: FloatArray, out: FloatArray, moved: FloatArray, turned: FloatArray,
+        check: np.ndarray, dt: float,
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Robots ``check`` whose step leaves their step-safety set stay put, speeds zero."""
+        p = state[:, :2]
+        chord = out[:, :2] - p
+        # the apex of the arc's end tangents: along the start heading, half the chord
+        # length over the cosine of half the turn
+        dtheta = np.remainder(out[:, 2] - state[:, 2] + math.pi, _TWO_PI) - math.pi
+        half = 0.5 * np.hypot(chord[:, 0], chord[:, 1])
+        reach = half / np.maximum(np.cos(0.5 * dtheta), 1e-12)
+        ahead = np.column_stack([np.cos(state[:, 2]), np.sin(state[:, 2])])
+        reach = np.where(np.einsum("ij,ij->i", chord, ahead) < 0.0, -reach, reach)  # reversing
+        apex = p + reach[:, None] * ahead
+        points = np.stack([out[:, :2], apex], axis=1)
+        safe = step_is_safe(p, points, self.params.radius, self.vmax, self.world, dt=dt)
+        stop = check & (~safe | (np.abs(dtheta) >= math.pi))
+        if not stop.any():
+            return out, moved, turned
+        self.emergency_stops += int(stop.sum())
+        out = out.copy()
+        out[stop, :3] = state[stop, :3]
+        out[stop, 3:] = 0.0
+        return out, np.where(stop, 0.0, moved), np.where(stop, 0.0, turned)

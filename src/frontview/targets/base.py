@@ -9,6 +9,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from .._validate import FloatArray
+from ..errors import ParameterError
 
 __all__ = ["MotionModel", "check_times", "facing_from_velocity"]
 
@@ -51,9 +52,9 @@ def check_times(times: Any) -> FloatArray:
     """``times`` as a finite, non-decreasing, non-negative ``(T,)`` float array."""
     arr = np.asarray(times, dtype=np.float64)
     if arr.ndim != 1 or arr.size == 0:
-        raise ValueError(f"times must have shape (T,) with T >= 1, got shape {arr.shape}")
+        raise ParameterError(f"times must have shape (T,) with T >= 1, got shape {arr.shape}")
     if not np.all(np.isfinite(arr)) or arr[0] < 0 or np.any(np.diff(arr) < 0):
-        raise ValueError("times must be finite, >= 0 and non-decreasing")
+        raise ParameterError("times must be finite, >= 0 and non-decreasing")
     return arr
 
 
@@ -71,9 +72,9 @@ def check_point(owner: str, name: str, value: Any) -> tuple[float, float]:
     except (TypeError, ValueError):
         arr = np.zeros(0)
     if arr.shape != (2,) or isinstance(value, str):
-        raise ValueError(f"{owner}.{name} must be a point (x, y), got {value!r}")
+        raise ParameterError(f"{owner}.{name} must be a point (x, y), got {value!r}")
     if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{owner}.{name} must be finite, got {value!r}")
+        raise ParameterError(f"{owner}.{name} must be finite, got {value!r}")
     return (float(arr[0]), float(arr[1]))
 
 
@@ -82,4 +83,4 @@ def check_angle(owner: str, name: str, value: Any, *, optional: bool) -> None:
     if value is None and optional:
         return
     if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value):
-        raise ValueError(f"{owner}.{name} must be a finite angle in radians, got {value!r}")
+        raise ParameterError(f"{owner}.{name} must be a finite angle in radians, got {value!r}")

@@ -8,6 +8,7 @@ from typing import ClassVar
 import numpy as np
 
 from .._validate import FloatArray
+from ..errors import ParameterError
 from .base import MotionModel, check_angle, check_point, check_times, facing_from_velocity
 from .registry import register_motion
 
@@ -38,7 +39,7 @@ class ConstantVelocity(MotionModel):
     >>> ConstantVelocity(start=(0.0, 0.0))
     Traceback (most recent call last):
     ...
-    ValueError: ConstantVelocity.facing must be given for a still target (velocity (0, 0))
+    frontview.errors.ParameterError: ConstantVelocity.facing must be given for a still target ...
     """
 
     name: ClassVar[str] = "constant_velocity"
@@ -54,7 +55,7 @@ class ConstantVelocity(MotionModel):
         object.__setattr__(self, "velocity", vel)
         check_angle("ConstantVelocity", "facing", self.facing, optional=True)
         if self.facing is None and vel == (0.0, 0.0):
-            raise ValueError(
+            raise ParameterError(
                 "ConstantVelocity.facing must be given for a still target (velocity (0, 0))"
             )
 

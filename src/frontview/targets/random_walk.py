@@ -8,6 +8,7 @@ from typing import ClassVar
 import numpy as np
 
 from .._validate import FloatArray, non_negative, positive
+from ..errors import ParameterError
 from .base import MotionModel, check_angle, check_point, check_times, facing_from_velocity
 from .registry import register_motion
 
@@ -80,15 +81,15 @@ class RandomWalk(MotionModel):
             try:
                 lo_raw, hi_raw = self.bounds
             except (TypeError, ValueError):
-                raise ValueError(
+                raise ParameterError(
                     f"RandomWalk.bounds must be ((xmin, ymin), (xmax, ymax)), got {self.bounds!r}"
                 ) from None
             lo = check_point("RandomWalk", "bounds[0]", lo_raw)
             hi = check_point("RandomWalk", "bounds[1]", hi_raw)
             if not (lo[0] < hi[0] and lo[1] < hi[1]):
-                raise ValueError(f"RandomWalk.bounds must have min < max, got {self.bounds!r}")
+                raise ParameterError(f"RandomWalk.bounds must have min < max, got {self.bounds!r}")
             if not (lo[0] <= start[0] <= hi[0] and lo[1] <= start[1] <= hi[1]):
-                raise ValueError(
+                raise ParameterError(
                     f"RandomWalk.start must lie inside bounds {(lo, hi)!r}, got {start!r}"
                 )
             object.__setattr__(self, "bounds", (lo, hi))

@@ -8,6 +8,7 @@ from typing import ClassVar
 import numpy as np
 
 from .._validate import FloatArray, positive
+from ..errors import ParameterError, ParameterTypeError
 from .base import MotionModel, check_angle, check_point, check_times, facing_from_velocity
 from .registry import register_motion
 
@@ -61,16 +62,18 @@ class Waypoints(MotionModel):
             raw = []
         pts = tuple(check_point("Waypoints", f"points[{i}]", p) for i, p in enumerate(raw))
         if len(pts) < 2:
-            raise ValueError(f"Waypoints.points must hold at least 2 points, got {self.points!r}")
+            raise ParameterError(
+                f"Waypoints.points must hold at least 2 points, got {self.points!r}"
+            )
         arr = np.asarray(pts + ((pts[0],) if self.loop else ()))
         lengths = np.hypot(*np.diff(arr, axis=0).T)
         if np.any(lengths == 0):
             i = int(np.argmax(lengths == 0))
-            raise ValueError(f"Waypoints.points[{i}] and the next point coincide: {pts[i]!r}")
+            raise ParameterError(f"Waypoints.points[{i}] and the next point coincide: {pts[i]!r}")
         object.__setattr__(self, "points", pts)
         positive("Waypoints", "speed", self.speed)
         if not isinstance(self.loop, bool):
-            raise TypeError(f"Waypoints.loop must be a bool, got {self.loop!r}")
+            raise ParameterTypeError(f"Waypoints.loop must be a bool, got {self.loop!r}")
         check_angle("Waypoints", "facing", self.facing, optional=True)
 
     def sample(self, times: FloatArray, rng: np.random.Generator) -> FloatArray:

@@ -34,11 +34,11 @@ from typing import Any
 import numpy as np
 
 from .._validate import FloatArray, as_matrix
-from ..errors import InputShapeError, PlanningError
+from ..errors import InputShapeError, ParameterTypeError, PlanningError
 from ._geometry import closest_points_on_segments
 from .region import Region
 
-__all__ = ["safe_velocities"]
+__all__ = ["safe_velocities", "step_is_safe"]
 
 #: Feasibility tolerance of the velocity program, relative to the speed limit.
 VEL_RTOL = 1e-9
@@ -59,7 +59,7 @@ def _per_robot(value: Any, m: int, name: str) -> FloatArray:
 
 def _positive(name: str, value: float) -> float:
     if not isinstance(value, int | float) or isinstance(value, bool):
-        raise TypeError(f"{name} must be a number, got {value!r}")
+        raise ParameterTypeError(f"{name} must be a number, got {value!r}")
     if not (math.isfinite(value) and value > 0):
         raise PlanningError(f"{name} must be finite and > 0, got {value!r}")
     return float(value)
@@ -305,3 +305,73 @@ def safe_velocities(
                                       on[redo][:, is_hard], vmax[redo])
         v[redo] = v_safe
     return v
+
+
+def step_is_safe(
+    positions: Any, waypoints: Any, radius: Any, max_speed: Any, world: Region | None = None,
+    *, dt: float,
+) -> np.ndarray:
+    """Whether each robot's motion stays inside its step-safety half-planes.
+
+    The step-safety half-planes of :func:`safe_velocities`, written for
+    displacements (``n . d <= (d_ij - r_i - r_j) / 2`` towards each neighbour
+    within reach, ``n . d <= d_e - r_i`` towards each wall edge within reach),
+    bound a convex set of displacements that contains 0. Every point of it
+    keeps the robot clear of the walls and, when each neighbour keeps to its
+    own set, of the neighbours. A motion whose path lies in the convex hull of
+    ``waypoints`` (for a unicycle's arc: its chord's end and the apex of its
+    tangents) is safe when every waypoint is in the set.
+
+    Parameters
+    ----------
+    positions : array_like, shape (M, 2)
+        Where the robots start the step.
+    waypoints : array_like, shape (M, P, 2)
+        Points (absolute) whose hull with the start holds each robot's path.
+    radius, max_speed : float or array_like, shape (M,)
+    world : Region or None
+    dt : float
+
+    Returns
+    -------
+    ndarray of bool, shape (M,)
+
+    Examples
+    --------
+    Two robots 1 m apart, radius 0.4: each may close 0.1 m of the gap.
+
+    >>> p = [[0.0, 0.0], [1.0, 0.0]]
+    >>> step_is_safe(p, [[[0.09, 0.0]], [[0.91, 0.0]]], 0.4, 1.0, dt=0.2)
+    array([ True,  True])
+    >>> step_is_safe(p, [[[0.15, 0.0]], [[1.0, 0.0]]], 0.4, 1.0, dt=0.2)
+    array([False,  True])
+    """
+    p = as_matrix(positions, "positions", 2)
+    m = len(p)
+    w = np.asarray(waypoints, dtype=float)
+    if w.ndim != 3 or w.shape[0] != m or w.shape[2] != 2:
+        raise InputShapeError(f"waypoints must have shape ({m}, P, 2), got shape {w.shape}")
+    r = _per_robot(radius, m, "radius")
+    vmax = _per_robot(max_speed, m, "max_speed")
+    dt = _positive("dt", dt)
+    d = w - p[:, None, :]  # (M, P, 2) displacements
+    ok = np.ones(m, dtype=bool)
+    if m > 1:
+        rel = p[None, :, :] - p[:, None, :]
+        dist = np.hypot(rel[..., 0], rel[..., 1])
+        np.fill_diagonal(dist, np.inf)
+        rr = r[:, None] + r[None, :]
+        on = dist < rr + (vmax[:, None] + vmax[None, :]) * dt
+        n = rel / np.maximum(dist, 1e-300)[..., None]
+        lhs = np.einsum("ijc,ipc->ijp", n, d)  # n_ij . d_i for every waypoint
+        rhs = 0.5 * (dist - rr)
+        ok &= ~np.any(on[..., None] & (lhs > rhs[..., None] + 1e-12), axis=(1, 2))
+    if world is not None and len(world.edges):
+        cx, cy, de = closest_points_on_segments(p, world.edges)  # (M, E)
+        on = de < (r + vmax * dt)[:, None]
+        normal = np.stack([cx - p[:, 0:1], cy - p[:, 1:2]], axis=-1)
+        normal /= np.maximum(de, 1e-300)[..., None]
+        lhs = np.einsum("iec,ipc->iep", normal, d)
+        rhs = de - r[:, None]
+        ok &= ~np.any(on[..., None] & (lhs > rhs[..., None] + 1e-12), axis=(1, 2))
+    return ok

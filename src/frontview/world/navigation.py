@@ -19,7 +19,7 @@ import numpy as np
 import shapely
 
 from .._validate import FloatArray, as_matrix
-from ..errors import InputShapeError, PlanningError
+from ..errors import InputShapeError, ParameterTypeError, PlanningError
 from ._geometry import ring_edges, segments_cross
 from .avoidance import safe_velocities
 from .region import Region
@@ -116,7 +116,7 @@ class NavigationParams:
                      "goal_tolerance", "path_margin"):
             value = getattr(self, name)
             if not isinstance(value, int | float) or isinstance(value, bool):
-                raise TypeError(f"NavigationParams.{name} must be a number, got {value!r}")
+                raise ParameterTypeError(f"NavigationParams.{name} must be a number, got {value!r}")
             ok = value >= 0 if name == "path_margin" else value > 0
             if not (math.isfinite(value) and ok):
                 rel = ">= 0" if name == "path_margin" else "> 0"

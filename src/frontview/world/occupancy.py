@@ -18,7 +18,6 @@ import math
 from typing import Any
 
 import numpy as np
-from scipy.signal import fftconvolve
 
 from .._validate import FloatArray, as_points
 from ..errors import PlanningError
@@ -130,6 +129,7 @@ class OccupancyMap:
         off = np.arange(-half, half + 1) * self.cell
         r = np.hypot(*np.meshgrid(off, off))
         kernel = np.exp(-0.5 * ((r - spec.d_opt) / spec.sigma) ** 2)
+        from scipy.signal import fftconvolve  # scipy.signal costs ~0.5 s to import
         score = fftconvolve(share, kernel, mode="same")
         return np.where(self.free, np.clip(score, 0.0, None), 0.0)
 

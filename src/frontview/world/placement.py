@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 
 from .._validate import FloatArray, as_points
-from ..errors import InputShapeError
+from ..errors import InputShapeError, ParameterError
 from ..evaluation import ViewSpec, evaluate
 from ..placement import UNIQUE_RTOL, Placement, PlacementBatch, optimal_positions
 from .region import Region
@@ -253,13 +253,13 @@ def _solve_in(
     xtol: float | None,
 ) -> dict[str, Any]:
     if not 0 <= unique_rtol < 1:
-        raise ValueError(f"unique_rtol must be in [0, 1), got {unique_rtol!r}")
+        raise ParameterError(f"unique_rtol must be in [0, 1), got {unique_rtol!r}")
     if not clearance >= 0 or not math.isfinite(clearance):
-        raise ValueError(f"clearance must be a finite number >= 0, got {clearance!r}")
+        raise ParameterError(f"clearance must be a finite number >= 0, got {clearance!r}")
     if spacing is not None and not (spacing > 0 and math.isfinite(spacing)):
-        raise ValueError(f"spacing must be a finite number > 0, got {spacing!r}")
+        raise ParameterError(f"spacing must be a finite number > 0, got {spacing!r}")
     if not isinstance(n_starts, int) or n_starts < 1:
-        raise ValueError(f"n_starts must be an integer >= 1, got {n_starts!r}")
+        raise ParameterError(f"n_starts must be an integer >= 1, got {n_starts!r}")
     h = spec.sigma / 2.0 if spacing is None else float(spacing)
     tol = 1e-7 * spec.d_opt if xtol is None else float(xtol)
     b = tgt.shape[0]

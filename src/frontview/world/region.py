@@ -25,7 +25,7 @@ from shapely.geometry import LineString, Polygon
 from shapely.geometry.base import BaseGeometry
 
 from .._validate import FloatArray, as_points
-from ..errors import ScenarioError
+from ..errors import ParameterError, ScenarioError
 from ..rng import Seed, make_rng
 from ._fields import _field_path, _FieldError, _ring, _shape
 from ._geometry import point_segment_distance, polygon_parts, ring_edges
@@ -317,7 +317,7 @@ class Region:
         slightly conservative at convex obstacle corners.
         """
         if not clearance >= 0.0 or not math.isfinite(clearance):
-            raise ValueError(f"clearance must be a finite number >= 0, got {clearance!r}")
+            raise ParameterError(f"clearance must be a finite number >= 0, got {clearance!r}")
         key = float(clearance)
         if key not in self._eroded:
             geom = self._free if key == 0.0 else self._free.buffer(-key, join_style="mitre")
@@ -403,11 +403,11 @@ class Region:
         True
         """
         if not isinstance(n, int | np.integer) or n < 0:
-            raise ValueError(f"n must be an integer >= 0, got {n!r}")
+            raise ParameterError(f"n must be an integer >= 0, got {n!r}")
         rng = make_rng(seed)
         geom = self.eroded(clearance)
         if geom.is_empty:
-            raise ValueError(f"no free space is {clearance} m away from every wall")
+            raise ParameterError(f"no free space is {clearance} m away from every wall")
         xmin, ymin, xmax, ymax = geom.bounds
         share = geom.area / max((xmax - xmin) * (ymax - ymin), 1e-300)
         got: list[FloatArray] = []
@@ -426,7 +426,7 @@ class Region:
         """The entrance or exit called ``name`` (``kind`` "entrance" or "exit" to choose)."""
         kinds = {"entrance": self.entrances, "exit": self.exits}
         if kind is not None and kind not in kinds:
-            raise ValueError(f"kind must be 'entrance', 'exit' or None, got {kind!r}")
+            raise ParameterError(f"kind must be 'entrance', 'exit' or None, got {kind!r}")
         for k, portals in kinds.items():
             if kind in (None, k):
                 for p in portals:
@@ -464,7 +464,7 @@ class Region:
         """
         p = self.portal(portal) if isinstance(portal, str) else portal
         if not inset >= 0.0 or not math.isfinite(inset):
-            raise ValueError(f"inset must be a finite number >= 0, got {inset!r}")
+            raise ParameterError(f"inset must be a finite number >= 0, got {inset!r}")
         u = make_rng(seed).uniform(0.0, 1.0, n)
         a, b = p.segment
         return a + u[:, None] * (b - a) + inset * self.inward_normal(p)

@@ -30,6 +30,7 @@ import shapely
 from shapely.geometry import Polygon
 
 from .._validate import FloatArray, as_points, scalar_or_array
+from ..errors import ParameterError, ParameterTypeError
 from ..evaluation import ViewSpec, evaluate, evaluate_combined
 from ._geometry import CHUNK_ELEMENTS, point_segment_distance, segments_cross
 from .region import Region
@@ -83,7 +84,7 @@ class Viewsheds:
     def __init__(self, world: Region, observers: Any) -> None:
         obs = as_points(observers, "observers", 2)
         if obs.ndim != 2:
-            raise ValueError(f"observers must have shape (K, 2), got shape {obs.shape}")
+            raise ParameterError(f"observers must have shape (K, 2), got shape {obs.shape}")
         self.world = world
         self.observers = obs
         edges = world.edges
@@ -165,7 +166,9 @@ class Viewsheds:
         else:
             idx = np.asarray(which)
             if idx.dtype.kind not in "iu":
-                raise TypeError(f"which must hold integer observer indices, got dtype {idx.dtype}")
+                raise ParameterTypeError(
+                    f"which must hold integer observer indices, got dtype {idx.dtype}"
+                )
             if idx.size and (idx.min() < 0 or idx.max() >= len(ox)):
                 raise IndexError(
                     f"which must be in [0, {len(ox)}), got {idx.min()}..{idx.max()}"
@@ -287,7 +290,7 @@ def line_of_sight(
         out = np.ones(shape, dtype=bool)
         return bool(out) if out.ndim == 0 else out
     if method not in ("auto", "segments", "viewshed"):
-        raise ValueError(f"method must be 'auto', 'segments' or 'viewshed', got {method!r}")
+        raise ParameterError(f"method must be 'auto', 'segments' or 'viewshed', got {method!r}")
     n_pairs = math.prod(shape)
     if n_pairs == 0:
         return np.zeros(shape, dtype=bool)
@@ -420,14 +423,14 @@ def in_field_of_view(camera_poses: Any, points: Any, fov: float | None) -> bool 
     cam = as_points(camera_poses, "camera_poses", 3)
     pts = np.asarray(points, dtype=float)
     if pts.ndim == 0 or pts.shape[-1] not in (2, 3):
-        raise ValueError(f"points must have shape (..., 2) or (..., 3), got shape {pts.shape}")
+        raise ParameterError(f"points must have shape (..., 2) or (..., 3), got shape {pts.shape}")
     pts = as_points(pts[..., :2], "points", 2)
     shape = np.broadcast_shapes(cam.shape[:-1], pts.shape[:-1])
     if fov is None or fov >= TWO_PI:
         out = np.ones(shape, dtype=bool)
     else:
         if not fov > 0:
-            raise ValueError(f"fov must be > 0, got {fov!r}")
+            raise ParameterError(f"fov must be > 0, got {fov!r}")
         dx = pts[..., 0] - cam[..., 0]
         dy = pts[..., 1] - cam[..., 1]
         off = np.angle(np.exp(1j * (np.arctan2(dy, dx) - cam[..., 2])))

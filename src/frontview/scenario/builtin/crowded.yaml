@@ -25,7 +25,8 @@ sim:
 view:
   d_opt: 1.0
   sigma: 0.2
-planner:
+policy:
+  kind: paper
   threshold: 0.5
   assignment: greedy
   hysteresis: 0.2

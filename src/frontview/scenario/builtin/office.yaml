@@ -35,7 +35,8 @@ view:
   d_opt: 1.0
   sigma: 0.2
   fov_deg: 90
-planner:
+policy:
+  kind: paper
   threshold: 0.5
   assignment: greedy
   hysteresis: 0.2

@@ -46,7 +46,8 @@ sim:
 view:
   d_opt: 0.6
   sigma: 0.12
-planner:
+policy:
+  kind: paper
   threshold: 0.5
   assignment: greedy
   hysteresis: 0.2

@@ -1,4 +1,4 @@
-"""Step-3 assignment policies behind one base, by name (see :func:`make_policy`).
+"""Step-3 assignment policies behind one base, by name (see :func:`make_assignment_rule`).
 
 * ``"greedy"``: globally closest free robot/goal pair first (the paper's rule).
 * ``"hungarian"``: minimum total travel distance.
@@ -11,26 +11,32 @@ the robots near the goals (:func:`assign_nearby`), which gives the same answer.
 
 from __future__ import annotations
 
-from .base import AssignmentPolicy, AssignmentProblem, apply_hysteresis
-from .energy import EnergyPolicy
-from .greedy import GreedyPolicy, greedy_match
-from .hungarian import HungarianPolicy, optimal_match
+from .base import AssignmentProblem, AssignmentRule, apply_hysteresis
+from .energy import EnergyRule
+from .greedy import GreedyRule, greedy_match
+from .hungarian import HungarianRule, optimal_match
 from .nearby import NEARBY_K, assign_nearby, distance_matrix
-from .registry import make_policy, policy_names, register_policy
+from .registry import (
+    ASSIGNMENT_RULES,
+    assignment_rule_names,
+    make_assignment_rule,
+    register_assignment_rule,
+)
 
 __all__ = [
+    "ASSIGNMENT_RULES",
     "NEARBY_K",
-    "AssignmentPolicy",
     "AssignmentProblem",
-    "EnergyPolicy",
-    "GreedyPolicy",
-    "HungarianPolicy",
+    "AssignmentRule",
+    "EnergyRule",
+    "GreedyRule",
+    "HungarianRule",
     "apply_hysteresis",
     "assign_nearby",
+    "assignment_rule_names",
     "distance_matrix",
     "greedy_match",
-    "make_policy",
+    "make_assignment_rule",
     "optimal_match",
-    "policy_names",
-    "register_policy",
+    "register_assignment_rule",
 ]

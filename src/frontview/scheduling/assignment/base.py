@@ -3,8 +3,8 @@
 A policy turns an :class:`AssignmentProblem` (distances from the free robots to
 the goals, each robot's energy used, the incumbent robot of each goal) into one
 robot per goal. Every policy shares the same shape: a cost matrix
-(:meth:`AssignmentPolicy.cost`), the hysteresis discount of
-:func:`apply_hysteresis`, then a matching (:meth:`AssignmentPolicy.match`).
+(:meth:`AssignmentRule.cost`), the hysteresis discount of
+:func:`apply_hysteresis`, then a matching (:meth:`AssignmentRule.match`).
 
 Hysteresis: the incumbent's cost for the goal it already serves is replaced by
 ``(1 - hysteresis) * cost - hysteresis_distance``. A challenger therefore wins
@@ -26,7 +26,7 @@ from ..._validate import FloatArray
 from ...errors import PlanningError
 from .._oracle import IntArray
 
-__all__ = ["AssignmentPolicy", "AssignmentProblem", "apply_hysteresis"]
+__all__ = ["AssignmentProblem", "AssignmentRule", "apply_hysteresis"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -121,7 +121,7 @@ def apply_hysteresis(cost: FloatArray, problem: AssignmentProblem) -> FloatArray
     return out
 
 
-class AssignmentPolicy(ABC):
+class AssignmentRule(ABC):
     """Base of the step-3 policies; subclasses register under :attr:`name`.
 
     Subclasses are frozen dataclasses holding their options. They implement
@@ -149,10 +149,10 @@ class AssignmentPolicy(ABC):
 
         Examples
         --------
-        >>> from frontview.scheduling.assignment import make_policy
+        >>> from frontview.scheduling.assignment import make_assignment_rule
         >>> problem = AssignmentProblem(distances=[[1.0, 5.0], [2.0, 1.5]],
         ...                             energy_used=[0.0, 0.0], incumbent=[-1, -1])
-        >>> make_policy("greedy").assign(problem)
+        >>> make_assignment_rule("greedy").assign(problem)
         array([0, 1])
         """
         if problem.n_goals == 0:

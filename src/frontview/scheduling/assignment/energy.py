@@ -21,16 +21,16 @@ from dataclasses import dataclass
 from ..._validate import FloatArray
 from ...errors import PlanningError
 from .._oracle import IntArray
-from .base import AssignmentPolicy, AssignmentProblem
+from .base import AssignmentProblem, AssignmentRule
 from .hungarian import optimal_match
-from .registry import register_policy
+from .registry import register_assignment_rule
 
-__all__ = ["EnergyPolicy"]
+__all__ = ["EnergyRule"]
 
 
-@register_policy
+@register_assignment_rule
 @dataclass(frozen=True, kw_only=True)
-class EnergyPolicy(AssignmentPolicy):
+class EnergyRule(AssignmentRule):
     """Distance plus a charge for energy already used; minimum total cost.
 
     Parameters
@@ -44,9 +44,9 @@ class EnergyPolicy(AssignmentPolicy):
 
     >>> p = AssignmentProblem(distances=[[1.0], [2.0]], energy_used=[3.0, 0.0],
     ...                       incumbent=[-1])
-    >>> EnergyPolicy(weight=1.0).assign(p)  # costs 1 + 3 against 2 + 0
+    >>> EnergyRule(weight=1.0).assign(p)  # costs 1 + 3 against 2 + 0
     array([1])
-    >>> EnergyPolicy(weight=0.1).assign(p)  # costs 1 + 0.3 against 2
+    >>> EnergyRule(weight=0.1).assign(p)  # costs 1 + 0.3 against 2
     array([0])
     """
 
@@ -62,7 +62,7 @@ class EnergyPolicy(AssignmentPolicy):
             or not math.isfinite(self.weight)
             or self.weight < 0
         ):
-            raise PlanningError(f"EnergyPolicy.weight must be >= 0, got {self.weight!r}")
+            raise PlanningError(f"EnergyRule.weight must be >= 0, got {self.weight!r}")
 
     def cost(self, problem: AssignmentProblem) -> FloatArray:
         e = problem.energy_used

@@ -14,10 +14,10 @@ import numpy as np
 
 from ..._validate import FloatArray
 from .._oracle import IntArray
-from .base import AssignmentPolicy
-from .registry import register_policy
+from .base import AssignmentRule
+from .registry import register_assignment_rule
 
-__all__ = ["GreedyPolicy", "greedy_match"]
+__all__ = ["GreedyRule", "greedy_match"]
 
 
 def greedy_match(cost: FloatArray) -> IntArray:
@@ -63,14 +63,14 @@ def greedy_match(cost: FloatArray) -> IntArray:
     return out
 
 
-@register_policy
+@register_assignment_rule
 @dataclass(frozen=True, kw_only=True)
-class GreedyPolicy(AssignmentPolicy):
+class GreedyRule(AssignmentRule):
     """Globally closest free robot/goal pair first (the paper's rule).
 
     Examples
     --------
-    >>> GreedyPolicy().match(np.array([[1.0, 0.5], [2.0, 3.0]]))
+    >>> GreedyRule().match(np.array([[1.0, 0.5], [2.0, 3.0]]))
     array([1, 0])
     """
 

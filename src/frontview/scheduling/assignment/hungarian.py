@@ -9,10 +9,10 @@ from scipy.optimize import linear_sum_assignment
 
 from ..._validate import FloatArray
 from .._oracle import IntArray
-from .base import AssignmentPolicy
-from .registry import register_policy
+from .base import AssignmentRule
+from .registry import register_assignment_rule
 
-__all__ = ["HungarianPolicy", "optimal_match"]
+__all__ = ["HungarianRule", "optimal_match"]
 
 
 def optimal_match(cost: FloatArray) -> IntArray:
@@ -32,9 +32,9 @@ def optimal_match(cost: FloatArray) -> IntArray:
     return out
 
 
-@register_policy
+@register_assignment_rule
 @dataclass(frozen=True, kw_only=True)
-class HungarianPolicy(AssignmentPolicy):
+class HungarianRule(AssignmentRule):
     """Minimum total distance travelled by the team."""
 
     name = "hungarian"

@@ -32,7 +32,7 @@ from scipy.spatial.distance import cdist
 
 from ..._validate import FloatArray
 from .._oracle import IntArray
-from .base import AssignmentPolicy, AssignmentProblem, apply_hysteresis
+from .base import AssignmentProblem, AssignmentRule, apply_hysteresis
 
 __all__ = ["NEARBY_K", "assign_nearby", "distance_matrix"]
 
@@ -49,7 +49,7 @@ def distance_matrix(robots: FloatArray, goals: FloatArray) -> FloatArray:
 
 
 def assign_nearby(
-    policy: AssignmentPolicy,
+    policy: AssignmentRule,
     robots: FloatArray,
     goals: FloatArray,
     energy_used: FloatArray,
@@ -63,7 +63,7 @@ def assign_nearby(
 
     Parameters
     ----------
-    policy : AssignmentPolicy
+    policy : AssignmentRule
         Its ``reduction`` decides how the reduced answer is proved (None: the
         full problem is always solved).
     robots : ndarray, shape (n, 2)
@@ -87,11 +87,11 @@ def assign_nearby(
     Fifty robots on a line and two goals near its ends: the reduced problem has
     12 robots (6 per goal) and gives the full problem's answer.
 
-    >>> from frontview.scheduling.assignment import make_policy
+    >>> from frontview.scheduling.assignment import make_assignment_rule
     >>> robots = np.column_stack([np.arange(50.0), np.zeros(50)])
     >>> goals = np.array([[2.2, 1.0], [46.6, 1.0]])
-    >>> assign_nearby(make_policy("greedy"), robots, goals, np.zeros(50), np.array([-1, -1]),
-    ...               hysteresis=0.2, hysteresis_distance=0.0)
+    >>> assign_nearby(make_assignment_rule("greedy"), robots, goals, np.zeros(50),
+    ...               np.array([-1, -1]), hysteresis=0.2, hysteresis_distance=0.0)
     array([ 2, 47])
     """
     n, g = robots.shape[0], goals.shape[0]

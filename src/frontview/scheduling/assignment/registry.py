@@ -1,65 +1,54 @@
-"""The assignment policies by name: the names the planner, CLI and scenario files use."""
+"""Assignment rules by name: the ``assignment`` option of the paper's policy."""
 
 from __future__ import annotations
 
-import difflib
-from collections.abc import Callable
-from typing import Any, TypeVar
+from typing import Any
 
+from ..._registry import Registry
 from ...errors import PlanningError
-from .base import AssignmentPolicy
+from .base import AssignmentRule
 
-__all__ = ["make_policy", "policy_names", "register_policy"]
+__all__ = ["ASSIGNMENT_RULES", "assignment_rule_names", "make_assignment_rule",
+           "register_assignment_rule"]
 
-_REGISTRY: dict[str, type[AssignmentPolicy]] = {}
+ASSIGNMENT_RULES: Registry[AssignmentRule] = Registry("assignment rule")
+"""Registered :class:`AssignmentRule` classes by their ``name``."""
 
-P = TypeVar("P", bound=type[AssignmentPolicy])
-
-
-def register_policy(cls: P) -> P:
-    """Class decorator: make ``cls`` available as ``make_policy(cls.name)``."""
-    if not cls.name or cls.name in _REGISTRY:
-        raise ValueError(f"policy name {cls.name!r} is empty or already registered")
-    _REGISTRY[cls.name] = cls
-    return cls
+register_assignment_rule = ASSIGNMENT_RULES.register
 
 
-def policy_names() -> tuple[str, ...]:
-    """Registered policy names, sorted.
+def assignment_rule_names() -> tuple[str, ...]:
+    """Registered rule names, sorted.
 
     Examples
     --------
-    >>> policy_names()
+    >>> assignment_rule_names()
     ('energy', 'greedy', 'hungarian')
     """
-    return tuple(sorted(_REGISTRY))
+    return ASSIGNMENT_RULES.names()
 
 
-def make_policy(name: str, **options: Any) -> AssignmentPolicy:
-    """The policy registered as ``name``, built with ``options``.
+def make_assignment_rule(name: str, **options: Any) -> AssignmentRule:
+    """The rule registered as ``name``, built with ``options``.
 
     Raises
     ------
+    UnknownNameError
+        For an unknown name (the message suggests one and lists the valid ones).
     PlanningError
-        For an unknown name (the message lists the valid ones) or option.
+        For an unknown option.
 
     Examples
     --------
-    >>> make_policy("energy", weight=2.0)
-    EnergyPolicy(weight=2.0)
-    >>> make_policy("gredy")  # doctest: +ELLIPSIS
+    >>> make_assignment_rule("energy", weight=2.0)
+    EnergyRule(weight=2.0)
+    >>> make_assignment_rule("gredy")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    frontview.errors.PlanningError: unknown ... 'gredy' (did you mean 'greedy'?); valid: energy, ...
+    frontview.errors.UnknownNameError: unknown assignment rule 'gredy'; did you mean 'greedy'? ...
     """
-    cls: Callable[..., AssignmentPolicy] | None = _REGISTRY.get(name)
-    if cls is None:
-        close = difflib.get_close_matches(str(name), list(_REGISTRY), n=1)
-        hint = f" (did you mean {close[0]!r}?)" if close else ""
-        raise PlanningError(
-            f"unknown assignment policy {name!r}{hint}; valid: {', '.join(policy_names())}"
-        )
+    cls = ASSIGNMENT_RULES.lookup(name)
     try:
         return cls(**options)
     except TypeError as exc:
-        raise PlanningError(f"assignment policy {name!r}: {exc}") from exc
+        raise PlanningError(f"assignment rule {name!r}: {exc}") from None

@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from .._validate import FloatArray, non_negative, positive
+from ..errors import ParameterError, ParameterTypeError
 from ..rng import Seed, make_rng
 from ..world.region import Region
 from ..world.roadmap import Roadmap
@@ -44,13 +45,13 @@ def _point(owner: str, name: str, value: Any) -> tuple[float, float]:
     except (TypeError, ValueError):
         arr = np.zeros(0)
     if arr.shape != (2,) or not np.all(np.isfinite(arr)) or isinstance(value, str):
-        raise ValueError(f"{owner}.{name} must be a finite point (x, y), got {value!r}")
+        raise ParameterError(f"{owner}.{name} must be a finite point (x, y), got {value!r}")
     return (float(arr[0]), float(arr[1]))
 
 
 def _name(owner: str, field: str, value: Any) -> None:
     if not isinstance(value, str) or not value:
-        raise ValueError(f"{owner}.{field} must be a doorway name, got {value!r}")
+        raise ParameterError(f"{owner}.{field} must be a doorway name, got {value!r}")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -81,7 +82,7 @@ class Visitor:
     >>> Visitor(entrance="west", exit="east", enter_at=-1.0, speed=0.3)
     Traceback (most recent call last):
     ...
-    ValueError: Visitor.enter_at must be >= 0, got -1.0
+    frontview.errors.ParameterError: Visitor.enter_at must be >= 0, got -1.0
     """
 
     entrance: str
@@ -101,11 +102,11 @@ class Visitor:
         if self.stop is not None:
             object.__setattr__(self, "stop", _point("Visitor", "stop", self.stop))
         elif self.dwell > 0:
-            raise ValueError(f"Visitor.dwell needs a stop to wait at, got dwell={self.dwell!r}")
+            raise ParameterError(f"Visitor.dwell needs a stop to wait at, got dwell={self.dwell!r}")
         if self.door_at is not None:
             non_negative("Visitor", "door_at", self.door_at)
             if self.door_at > 1:
-                raise ValueError(f"Visitor.door_at must be in [0, 1], got {self.door_at!r}")
+                raise ParameterError(f"Visitor.door_at must be in [0, 1], got {self.door_at!r}")
 
     def check(self, world: Region, *, where: str = "Visitor") -> None:
         """Raise ``ValueError`` naming ``where`` unless the doorways exist in ``world``."""
@@ -113,9 +114,9 @@ class Visitor:
             try:
                 world.portal(name, kind=kind)
             except KeyError as exc:
-                raise ValueError(f"{where}.{kind}: {exc.args[0]}") from None
+                raise ParameterError(f"{where}.{kind}: {exc.args[0]}") from None
         if self.stop is not None and not world.is_free(self.stop):
-            raise ValueError(f"{where}.stop {list(self.stop)} is not in the free space of S")
+            raise ParameterError(f"{where}.stop {list(self.stop)} is not in the free space of S")
 
 
 def _weights(owner: str, field: str, value: Any) -> tuple[tuple[str, float], ...] | None:
@@ -130,18 +131,18 @@ def _weights(owner: str, field: str, value: Any) -> tuple[tuple[str, float], ...
             tuple(k) if isinstance(k, tuple) and len(k) == 2 else (k, 1.0) for k in value
         )
     else:
-        raise ValueError(
+        raise ParameterError(
             f"{owner}.{field} must be a list of names or a mapping name -> weight, got {value!r}"
         )
     if not items:
-        raise ValueError(f"{owner}.{field} must name at least one doorway, got {value!r}")
+        raise ParameterError(f"{owner}.{field} must name at least one doorway, got {value!r}")
     out = []
     for name, w in items:
         _name(owner, field, name)
         if not isinstance(w, int | float) or isinstance(w, bool) or not (
             math.isfinite(w) and w > 0
         ):
-            raise ValueError(f"{owner}.{field}[{name!r}] must be a weight > 0, got {w!r}")
+            raise ParameterError(f"{owner}.{field}[{name!r}] must be a weight > 0, got {w!r}")
         out.append((name, float(w)))
     return tuple(out)
 
@@ -201,13 +202,13 @@ class ArrivalProcess:
         if self.stop is not None:
             positive("ArrivalProcess", "stop", self.stop)
             if self.stop <= self.start:
-                raise ValueError(
+                raise ParameterError(
                     f"ArrivalProcess.stop must be > start = {self.start!r}, got {self.stop!r}"
                 )
         if not isinstance(self.max_visitors, int) or isinstance(self.max_visitors, bool) or (
             self.max_visitors < 1
         ):
-            raise ValueError(
+            raise ParameterError(
                 f"ArrivalProcess.max_visitors must be an int >= 1, got {self.max_visitors!r}"
             )
         object.__setattr__(self, "entrances", _weights("ArrivalProcess", "entrances",
@@ -216,13 +217,15 @@ class ArrivalProcess:
         speed = self.speed
         if isinstance(speed, Sequence) and not isinstance(speed, str):
             if len(speed) != 2:
-                raise ValueError(
+                raise ParameterError(
                     f"ArrivalProcess.speed must be a number or a range (lo, hi), got {speed!r}"
                 )
             positive("ArrivalProcess", "speed[0]", speed[0])
             positive("ArrivalProcess", "speed[1]", speed[1])
             if speed[1] < speed[0]:
-                raise ValueError(f"ArrivalProcess.speed must have lo <= hi, got {list(speed)!r}")
+                raise ParameterError(
+                    f"ArrivalProcess.speed must have lo <= hi, got {list(speed)!r}"
+                )
             object.__setattr__(self, "speed", (float(speed[0]), float(speed[1])))
         else:
             positive("ArrivalProcess", "speed", speed)
@@ -230,22 +233,22 @@ class ArrivalProcess:
         object.__setattr__(self, "stops", stops)
         non_negative("ArrivalProcess", "dwell", self.dwell)
         if self.dwell > 0 and not stops:
-            raise ValueError(f"ArrivalProcess.dwell needs stops to wait at, got {self.dwell!r}")
+            raise ParameterError(f"ArrivalProcess.dwell needs stops to wait at, got {self.dwell!r}")
 
     def check(self, world: Region, *, where: str = "ArrivalProcess") -> None:
         """Raise ``ValueError`` naming ``where`` unless every doorway and stop fits ``world``."""
         for kind, chosen in (("entrance", self.entrances), ("exit", self.exits)):
             names = [p.name for p in (world.entrances if kind == "entrance" else world.exits)]
             if chosen is None and not names:
-                raise ValueError(f"{where}: the world has no {kind}s")
+                raise ParameterError(f"{where}: the world has no {kind}s")
             for name, _ in chosen or ():
                 try:
                     world.portal(name, kind=kind)
                 except KeyError as exc:
-                    raise ValueError(f"{where}.{kind}s: {exc.args[0]}") from None
+                    raise ParameterError(f"{where}.{kind}s: {exc.args[0]}") from None
         for i, p in enumerate(self.stops):
             if not world.is_free(p):
-                raise ValueError(f"{where}.stops[{i}] {list(p)} is not in the free space of S")
+                raise ParameterError(f"{where}.stops[{i}] {list(p)} is not in the free space of S")
 
     def sample(self, world: Region, duration: float, *, seed: Seed = None) -> tuple[Visitor, ...]:
         """The visitors arriving before ``min(stop, duration)``, in order of arrival.
@@ -362,12 +365,12 @@ def visitor_paths(
     """
     t = np.asarray(times, dtype=np.float64)
     if t.ndim != 1 or not np.all(np.isfinite(t)) or np.any(np.diff(t) < 0):
-        raise ValueError("times must be a finite, non-decreasing (T,) array")
+        raise ParameterError("times must be a finite, non-decreasing (T,) array")
     positive("visitor_paths", "clearance", clearance)
     n = len(visitors)
     streams = list(rngs) if rngs is not None else [make_rng(i) for i in range(n)]
     if len(streams) != n:
-        raise ValueError(f"rngs must hold one Generator per visitor ({n}), got {len(streams)}")
+        raise ParameterError(f"rngs must hold one Generator per visitor ({n}), got {len(streams)}")
     poses = np.full((len(t), n, 3), np.nan)
     enter = np.zeros(n)
     leave = np.zeros(n)
@@ -400,7 +403,7 @@ def visitor_paths(
     for i, v in enumerate(visitors):
         legs = [p for p, o in zip(paths, owner, strict=True) if o == i]
         if not all(p.found for p in legs):
-            raise ValueError(
+            raise ParameterError(
                 f"visitors[{i}]: no path from entrance {v.entrance!r} to exit {v.exit!r}"
                 + (f" through stop {list(v.stop)}" if v.stop is not None else "")
                 + f" for a body of radius {clearance} m"
@@ -480,10 +483,12 @@ class Traffic:
         positive("Traffic", "radius", self.radius)
         visitors = tuple(self.visitors)
         if not all(isinstance(v, Visitor) for v in visitors):
-            raise TypeError(f"Traffic.visitors must hold Visitor objects, got {self.visitors!r}")
+            raise ParameterTypeError(
+                f"Traffic.visitors must hold Visitor objects, got {self.visitors!r}"
+            )
         object.__setattr__(self, "visitors", visitors)
         if self.arrivals is not None and not isinstance(self.arrivals, ArrivalProcess):
-            raise TypeError(
+            raise ParameterTypeError(
                 f"Traffic.arrivals must be an ArrivalProcess or None, got {self.arrivals!r}"
             )
 

@@ -95,8 +95,9 @@ from typing import Any
 
 import numpy as np
 
-from ._validate import FloatArray
-from .sim.trace import Trace
+from .._validate import FloatArray
+from ..errors import ParameterError
+from ..sim.trace import Trace
 
 __all__ = [
     "LIFETIME_LEVEL",
@@ -191,9 +192,9 @@ class Lifetime:
 
 def _check_fraction(name: str, value: float, *, low_open: bool) -> float:
     if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value):
-        raise ValueError(f"{name} must be a number, got {value!r}")
+        raise ParameterError(f"{name} must be a number, got {value!r}")
     if (value <= 0 if low_open else value < 0) or value > 1:
-        raise ValueError(f"{name} must be in {'(0' if low_open else '[0'}, 1], got {value!r}")
+        raise ParameterError(f"{name} must be in {'(0' if low_open else '[0'}, 1], got {value!r}")
     return float(value)
 
 
@@ -220,7 +221,7 @@ def windowed_coverage(
            0.        , 0.        , 0.        ])
     """
     if not (isinstance(window, (int, float)) and math.isfinite(window) and window >= 0):
-        raise ValueError(f"window must be a number >= 0, got {window!r}")
+        raise ParameterError(f"window must be a number >= 0, got {window!r}")
     t = np.asarray(t, dtype=np.float64)
     c = np.asarray(coverage, dtype=np.float64)
     lo = np.searchsorted(t, t - 0.5 * window - 1e-9, side="left")
@@ -266,7 +267,7 @@ def team_lifetime(
     >>> team_lifetime(_example_trace(), level=0.0)
     Traceback (most recent call last):
     ...
-    ValueError: lifetime level must be in (0, 1], got 0.0
+    frontview.errors.ParameterError: lifetime level must be in (0, 1], got 0.0
     """
     lvl = _check_fraction("lifetime level", level, low_open=True)
     thr = trace.threshold if threshold is None else float(threshold)

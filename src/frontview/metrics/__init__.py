@@ -1,0 +1,39 @@
+"""Scores of a run from its trace: the summary numbers of ``metrics.json``
+(:mod:`~frontview.metrics.scores`) and the reference quantities the plots compare
+against (:mod:`~frontview.metrics.reference`: the single-camera best view)."""
+
+from __future__ import annotations
+
+from .reference import MAX_TARGETS, single_camera_reference, with_reference
+from .scores import (
+    LIFETIME_LEVEL,
+    LIFETIME_WINDOW,
+    Lifetime,
+    Metrics,
+    compute_metrics,
+    first_good_view,
+    robot_heading_rmse,
+    robot_position_rmse,
+    target_facing_rmse,
+    target_position_rmse,
+    team_lifetime,
+    windowed_coverage,
+)
+
+__all__ = [
+    "LIFETIME_LEVEL",
+    "LIFETIME_WINDOW",
+    "MAX_TARGETS",
+    "Lifetime",
+    "Metrics",
+    "compute_metrics",
+    "first_good_view",
+    "robot_heading_rmse",
+    "robot_position_rmse",
+    "single_camera_reference",
+    "target_facing_rmse",
+    "target_position_rmse",
+    "team_lifetime",
+    "windowed_coverage",
+    "with_reference",
+]

@@ -1,0 +1,106 @@
+"""Recording a run of any length, sample by sample: :class:`Recorder`.
+
+The recorder appends one sample at a time into arrays that grow by doubling,
+so a run whose length is not known in advance (a live run, an environment
+episode) is recorded as cheaply as a batch run, and :meth:`Recorder.trace`
+turns any prefix into a :class:`~frontview.sim.Trace`.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from .trace import Trace
+
+__all__ = ["SAMPLE_FIELDS", "Recorder"]
+
+#: per-sample fields: name -> (shape after the sample axis as a function of (M, K), dtype)
+SAMPLE_FIELDS: dict[str, tuple[str, type]] = {
+    "t": ("", np.float64),
+    "robots": ("M4", np.float64),
+    "targets": ("K3", np.float64),
+    "goals": ("M2", np.float64),
+    "observer": ("K", np.int64),
+    "camera_eval": ("M", np.float64),
+    "target_eval": ("K", np.float64),
+    "energy": ("M", np.float64),
+    "distance": ("M", np.float64),
+    "available": ("M", np.bool_),
+    "active": ("K", np.bool_),
+    "robots_estimated": ("M3", np.float64),
+    "targets_estimated": ("K3", np.float64),
+}
+
+
+def _shape(code: str, m: int, k: int) -> tuple[int, ...]:
+    dims = {"M": m, "K": k}
+    if not code:
+        return ()
+    return (dims[code[0]],) + ((int(code[1:]),) if len(code) > 1 else ())
+
+
+class Recorder:
+    """Appends samples of a team of ``n_robots`` watching ``n_targets``.
+
+    Parameters
+    ----------
+    n_robots, n_targets : int
+    capacity : int, optional
+        Samples to allocate at first (grows by doubling); default 64.
+
+    Examples
+    --------
+    >>> rec = Recorder(1, 1)
+    >>> for t in (0.0, 0.1, 0.2):
+    ...     rec.append(t=t, robots=np.zeros((1, 4)), targets=np.zeros((1, 3)),
+    ...                goals=np.zeros((1, 2)), observer=np.zeros(1, dtype=int),
+    ...                camera_eval=np.ones(1), target_eval=np.ones(1), energy=np.zeros(1),
+    ...                distance=np.zeros(1), available=np.ones(1, dtype=bool),
+    ...                active=np.ones(1, dtype=bool), robots_estimated=np.zeros((1, 3)),
+    ...                targets_estimated=np.zeros((1, 3)))
+    >>> rec.plan(0.0)
+    >>> len(rec), rec.trace(upto=2).t.tolist()
+    (3, [0.0, 0.1])
+    """
+
+    def __init__(self, n_robots: int, n_targets: int, *, capacity: int = 64) -> None:
+        self.n_robots, self.n_targets = int(n_robots), int(n_targets)
+        self._n = 0
+        self._arrays = {
+            name: np.empty((max(capacity, 1), *_shape(code, self.n_robots, self.n_targets)),
+                           dtype=dtype)
+            for name, (code, dtype) in SAMPLE_FIELDS.items()
+        }
+        self._plan_times: list[float] = []
+
+    def __len__(self) -> int:
+        return self._n
+
+    def append(self, **sample: Any) -> None:
+        """Add one sample; every name of :data:`SAMPLE_FIELDS` must be given."""
+        n = self._n
+        if n == len(self._arrays["t"]):
+            self._arrays = {name: np.concatenate([arr, np.empty_like(arr)])
+                            for name, arr in self._arrays.items()}
+        for name, arr in self._arrays.items():
+            arr[n] = sample[name]
+        self._n = n + 1
+
+    def plan(self, t: float) -> None:
+        """Note a planning step at time ``t``."""
+        self._plan_times.append(float(t))
+
+    def arrays(self, upto: int | None = None) -> dict[str, np.ndarray]:
+        """Copies of the first ``upto`` samples (default all) of every field."""
+        n = self._n if upto is None else max(0, min(int(upto), self._n))
+        out = {name: arr[:n].copy() for name, arr in self._arrays.items()}
+        t_end = out["t"][-1] if n else -np.inf
+        out["plan_times"] = np.array([t for t in self._plan_times if t <= t_end])
+        return out
+
+    def trace(self, *, upto: int | None = None, **fields: Any) -> Trace:
+        """A :class:`Trace` of the first ``upto`` samples; ``fields`` are the trace's others
+        (``spec``, ``world``, ``meta``, ...)."""
+        return Trace(**self.arrays(upto), **fields)
