@@ -41,13 +41,24 @@ def test_field_bad_input_exits_2(capsys):
     assert "expected X,Y,DEG" in capsys.readouterr().err
 
 
-def test_failed_run_keeps_previous_output(tmp_path):
+def test_failed_run_keeps_previous_output(tmp_path, monkeypatch):
+    from matplotlib.figure import Figure
+
+    from frontview.errors import FrontviewError
+
+    def broken(self, fname, **kwargs):  # writes half a file, then fails
+        with open(fname, "wb") as fh:
+            fh.write(b"half")
+        raise FrontviewError("disk on fire")
+
+    monkeypatch.setattr(Figure, "savefig", broken)
     out = tmp_path / "field.png"
     out.write_bytes(b"previous")
     code = main(["field", "--d-opt", "2", "--sigma", "0.4", "--target", "0,0,0",
-                 "--out", str(out), "--resolution", "1"])
+                 "--out", str(out), "--resolution", "11"])
     assert code == 2
     assert out.read_bytes() == b"previous"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["field.png"]
 
 
 def test_demo_writes_fig2_and_fig3(tmp_path, capsys):

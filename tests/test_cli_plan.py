@@ -108,8 +108,8 @@ def test_help_says_what_it_writes(capsys):
     [
         (request(options={"threshold": -0.5}), r"options.threshold must be in \(0, 1\], got -0.5"),
         (request(options={"assignment": "closest"}),
-         r"options.assignment: unknown assignment policy 'closest'; valid: energy, greedy, "
-         r"hungarian"),
+         r"options.assignment: unknown assignment rule 'closest' \(choose from energy, greedy, "
+         r"hungarian\)"),
         (request(options={"treshold": 0.5}),
          r"unknown key 'options.treshold' \(did you mean 'threshold'\?\)"),
         (request(options={"assignment": "energy", "assignment_options": {"weight": -1}}),

@@ -94,8 +94,12 @@ def test_failed_runs_leave_previous_results_intact(small, tmp_path, monkeypatch,
         raise RuntimeError("disk full")
 
     monkeypatch.setattr("frontview.plotting.evaluation.plot_evaluation", broken)
+    # reported as an internal error (exit 1); with --debug the exception itself escapes
+    assert main(["run", str(small), "--out", str(out), "--seed", "99"]) == 1
+    assert "internal error" in capsys.readouterr().err
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
     with pytest.raises(RuntimeError, match="disk full"):
-        main(["run", str(small), "--out", str(out), "--seed", "99"])
+        main(["--debug", "run", str(small), "--out", str(out), "--seed", "99"])
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.yaml", "res", "small.yaml"]
 
@@ -119,15 +123,16 @@ def test_mp4_without_ffmpeg_is_a_clean_error(small, tmp_path, capsys):
 
 
 def test_progress_bar_appears_only_for_long_runs():
+    from frontview.commands._common import FractionProgress
+
     stream = io.StringIO()
-    bar = run_cmd.ProgressBar(stream, "sim", width=10, delay=0.0)
+    bar = FractionProgress(stream, "sim", delay=0.0)
     bar(0.0)
     bar(0.5)
     bar(1.0)
-    lines = stream.getvalue()
-    assert "[#####.....]  50.0%" in lines and lines.endswith("\n")
+    assert "sim: 100%" in stream.getvalue() and "ETA" in stream.getvalue()
     quiet = io.StringIO()
-    short = run_cmd.ProgressBar(quiet, "sim", delay=3600.0)
+    short = FractionProgress(quiet, "sim", delay=3600.0)
     short(0.5)
     short(1.0)
     assert quiet.getvalue() == ""
@@ -135,7 +140,7 @@ def test_progress_bar_appears_only_for_long_runs():
 
 def test_progress_always_writes_to_stderr(small, tmp_path, capsys):
     assert main(["run", str(small), "--out", str(tmp_path / "p"), "--progress", "always"]) == 0
-    assert "100.0%" in capsys.readouterr().err
+    assert "100%" in capsys.readouterr().err
 
 
 def test_scenarios_lists_and_shows(capsys):

@@ -16,7 +16,8 @@ SPEC = {
     "scenario": "paper-fig4",
     "seeds": 2,
     "grid": [{"sim.duration": [2.0], "policy": ["paper", "static"]},
-             {"sim.duration": [2.0], "policy": ["energy"], "policy.weight": [0.1, 1.0]}],
+             {"sim.duration": [2.0], "policy": ["paper"], "policy.assignment": ["energy"],
+              "policy.energy_weight": [0.1, 1.0]}],
     "metrics": ["mean_evaluation", "coverage", "lifetime", "energy_total"],
 }
 
@@ -39,16 +40,16 @@ def test_sweep_writes_runs_and_summary(spec, tmp_path, capsys):
                  "--progress", "always"]) == 0
     assert sorted(p.name for p in out.iterdir()) == ["runs.csv", "summary.csv", "summary.md"]
     runs = read(out / "runs.csv")
-    assert [(r["policy"], r["policy.weight"], r["seed"]) for r in runs] == [
+    assert [(r["policy"], r["policy.energy_weight"], r["seed"]) for r in runs] == [
         ("paper", "", "0"), ("paper", "", "1"), ("static", "", "0"), ("static", "", "1"),
-        ("energy", "0.1", "0"), ("energy", "0.1", "1"), ("energy", "1.0", "0"),
-        ("energy", "1.0", "1")]
+        ("paper", "0.1", "0"), ("paper", "0.1", "1"), ("paper", "1.0", "0"),
+        ("paper", "1.0", "1")]
     summary = read(out / "summary.csv")
     assert len(summary) == 4 and summary[0]["n"] == "2"
     mean = sum(float(r["coverage"]) for r in runs[:2]) / 2
     assert float(summary[0]["coverage_mean"]) == pytest.approx(mean)
     captured = capsys.readouterr()
-    assert "| policy | sim.duration | policy.weight |" in captured.out
+    assert "| policy | sim.duration | policy.assignment | policy.energy_weight |" in captured.out
     assert "8/8 runs" in captured.err  # the progress bar
     assert "tiny" in (out / "summary.md").read_text()
 
@@ -75,7 +76,6 @@ def test_default_out_and_formats(spec, tmp_path, monkeypatch):
 @pytest.mark.parametrize(("data", "args", "message"), [
     ({**SPEC, "grid": {"policy": ["closest"]}}, [], "policy: expected one of acmommt"),
     ({**SPEC, "seed": 1}, [], "seed: unknown key; did you mean 'seeds'"),
-    (SPEC, ["--jobs", "0"], "--jobs must be >= 1"),
     (SPEC, ["--dask", "tcp://127.0.0.1:1", "--dask-timeout", "0.5"],
      "could not connect to the Dask scheduler at tcp://127.0.0.1:1"),
 ])

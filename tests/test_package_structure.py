@@ -97,3 +97,11 @@ def test_no_import_cycles_between_modules():
         if v not in index:
             visit(v)
     assert cycles == []
+
+
+def test_top_level_help_imports_no_command_module():
+    mods = _loaded("import contextlib, io\nfrom frontview.cli import main\n"
+                   "with contextlib.redirect_stdout(io.StringIO()):\n"
+                   "    try:\n        main(['--help'])\n    except SystemExit:\n        pass")
+    assert [m for m in mods if m.startswith("frontview.commands")] == []
+    assert "scipy" not in mods and "matplotlib" not in mods and "numpy" not in mods

@@ -62,7 +62,9 @@ class Registry(Mapping[str, type[T]]):
             raise ParameterError(f"{cls.__name__} needs a non-empty class attribute 'name'")
         existing = self._classes.get(name)
         if existing is not None and existing is not cls:
-            raise ParameterError(f"a {self.family} named {name!r} is already registered")
+            article = "an" if self.family[:1] in "aeiou" else "a"
+            raise ParameterError(
+                f"{article} {self.family} named {name!r} is already registered")
         self._classes[name] = cls
         return cls
 

@@ -18,11 +18,35 @@ from .errors import FrontviewError
 __all__ = ["main"]
 
 COMMANDS = ("field", "plan", "run", "scenarios", "demo", "bench", "compare", "sweep",
-            "view", "export")
+            "view", "export", "node", "team")
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser with every available sub-command."""
+#: one line per command for ``frontview --help``, which then imports no command module
+#: (``frontview COMMAND --help`` imports that command's module for its own options)
+SUMMARIES = {
+    "field": "draw the evaluation heat map for one camera and K targets (Figs. 2-3)",
+    "plan": "one planning step: robots + targets (JSON) -> plan (JSON on stdout)",
+    "run": "simulate a scenario; write trace, metrics and plots",
+    "scenarios": "list the built-in scenarios",
+    "demo": "reproduce the paper's figures into --out",
+    "bench": "run the benchmarks and print medians (table or --json)",
+    "compare": "compare policies on a scenario over seeds, with confidence intervals",
+    "sweep": "run a parameter grid over seeds; write runs and summary tables",
+    "view": "write a self-contained HTML replay of a run",
+    "export": "write a run as an MCAP log for Foxglove",
+}
+
+
+def build_parser(only: str | None = "") -> argparse.ArgumentParser:
+    """The argument parser.
+
+    Parameters
+    ----------
+    only : str or None
+        ``""`` (default): every sub-command with its options; a command name:
+        that command with its options and the others as one-line stubs; None:
+        stubs only (enough for ``frontview --help``, and fast).
+    """
     parser = argparse.ArgumentParser(
         prog="frontview",
         description="Plan, simulate and compare teams of mobile cameras that keep frontal views.",
@@ -32,6 +56,9 @@ def build_parser() -> argparse.ArgumentParser:
                         help="show the traceback of an internal error")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in COMMANDS:
+        if only is None or (only and name != only):
+            sub.add_parser(name, help=SUMMARIES.get(name, ""))
+            continue
         try:
             module = importlib.import_module(f".commands.{name}", __package__)
         except ModuleNotFoundError as exc:
@@ -69,8 +96,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     file that cannot be read), reported in one line; 1: an internal error, a
     bug of ours, reported as such (its traceback with ``--debug``).
     """
-    parser = build_parser()
-    args = parser.parse_args(_glue_negative_values(sys.argv[1:] if argv is None else argv))
+    tokens = _glue_negative_values(sys.argv[1:] if argv is None else argv)
+    chosen = next((t for t in tokens if not t.startswith("-")), None)
+    parser = build_parser(only=chosen if chosen in COMMANDS else None)
+    args = parser.parse_args(tokens)
     if args.command is None:
         parser.print_help()
         return 2
@@ -83,6 +112,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"frontview {args.command}: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # the reader of our output went away (| head): not an error
+        sys.stderr.close()
+        return 0
     except Exception as exc:
         if args.debug:
             raise

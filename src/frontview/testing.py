@@ -78,7 +78,7 @@ def check_policy(make: Callable[[], Any], *, spec: ViewSpec = _SPEC) -> None:
     _require(np.asarray(empty.robot_goals()).shape == (4, 2), "K = 0 must still give (M, 2) goals")
 
 
-def check_body(cls: type, *, limits: UnicycleLimits | None = None, dt: float = 0.05) -> None:
+def check_body(cls: Any, *, limits: UnicycleLimits | None = None, dt: float = 0.05) -> None:
     """Check a robot-body class (:class:`frontview.bodies.RobotBody`).
 
     Checks: rows of width 5 at rest from ``initial_state``; a zero command

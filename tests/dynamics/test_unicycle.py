@@ -9,6 +9,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from frontview.bodies import PanCamera
 from frontview.dynamics import (
     HEADING,
     SPEED,
@@ -124,7 +125,6 @@ def test_wrap_angle_range_and_equivalence(a):
         ({"max_turn_rate": -1.0}, ValueError, r"max_turn_rate must be > 0 and finite, got -1.0"),
         ({"max_accel": -0.5}, ValueError, r"max_accel must be > 0, got -0.5"),
         ({"max_turn_accel": math.nan}, ValueError, r"max_turn_accel must be > 0"),
-        ({"max_pan_rate": 0.0}, ValueError, r"max_pan_rate must be > 0, got 0.0"),
         ({"max_speed": "fast"}, TypeError, r"max_speed must be a number, got 'fast'"),
         ({"max_speed": True}, TypeError, r"max_speed must be a number, got True"),
         (
@@ -137,6 +137,14 @@ def test_wrap_angle_range_and_equivalence(a):
 def test_limits_validation(kwargs, error, match):
     with pytest.raises(error, match=match):
         UnicycleLimits(**kwargs)
+
+
+def test_pan_rate_validation():
+    # the pan rate moved from UnicycleLimits to the camera's own spec
+    with pytest.raises(ValueError, match=r"PanCamera.max_pan_rate must be > 0, got 0.0"):
+        PanCamera(max_pan_rate=0.0)
+    with pytest.raises(TypeError, match="unexpected keyword argument 'max_pan_rate'"):
+        UnicycleLimits(max_pan_rate=1.0)
 
 
 def test_stack_needs_robots():

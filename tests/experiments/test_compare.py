@@ -73,11 +73,15 @@ def test_plots(cmp):
 
 
 def test_policy_grid_keeps_the_scenarios_options():
-    grid = policy_grid(["energy", "paper"], {"energy": {"weight": 0.3}},
-                       base={"kind": "energy", "weight": 0.1})
-    assert grid == [{"policy": ["energy"], "policy.weight": [0.3]}, {"policy": ["paper"]}]
-    assert policy_grid(["energy"], None, {"kind": "energy", "weight": 0.1}) == [
-        {"policy": ["energy"], "policy.weight": [0.1]}]
+    base = {"kind": "paper", "assignment": "energy", "energy_weight": 0.1}
+    grid = policy_grid(["paper", "nearest"], {"paper": {"energy_weight": 0.3}}, base=base)
+    assert grid == [{"policy": ["paper"], "policy.assignment": ["energy"],
+                     "policy.energy_weight": [0.3]}, {"policy": ["nearest"]}]
+    assert policy_grid(["paper"], None, base) == [
+        {"policy": ["paper"], "policy.assignment": ["energy"], "policy.energy_weight": [0.1]}]
+    # a spec's own options sit over the base's
+    assert policy_grid(["paper:energy_weight=0.5"], None, base) == [
+        {"policy": ["paper"], "policy.assignment": ["energy"], "policy.energy_weight": [0.5]}]
 
 
 @pytest.mark.parametrize(("call", "error", "match"), [

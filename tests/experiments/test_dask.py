@@ -11,7 +11,8 @@ from frontview.scenario.io import builtin_text
 
 SPEC = SweepSpec(
     scenario=parse_yaml(builtin_text("paper-fig4"), file="paper-fig4.yaml"),
-    grid=[{"sim.duration": [3.0], "policy": ["paper", "energy", "acmommt"]}],
+    grid=[{"sim.duration": [3.0], "policy": ["paper", "acmommt"]},
+          {"sim.duration": [3.0], "policy": ["paper"], "policy.assignment": ["energy"]}],
     seeds=[0, 1],
 )
 

@@ -99,7 +99,7 @@ def test_generation_errors():
 def test_unknown_policy_name_fails_in_the_scenario_check():
     from frontview.errors import ScenarioError
 
-    with pytest.raises(ScenarioError, match=r"policy: expected one of acmommt"):
+    with pytest.raises(ScenarioError, match=r"policy\.kind: expected one of acmommt"):
         generate_scenario(GeneratorConfig(policy="closest"), seed=0)
 
 

@@ -78,7 +78,8 @@ def test_a_name_cannot_be_registered_twice():
     from frontview.perception.base import register_target_estimator
     from frontview.perception.estimator import PerfectTargets
 
-    with pytest.raises(ValueError, match="'perfect' is already registered to PerfectTargets"):
+    with pytest.raises(ValueError,
+                       match="a target estimator named 'perfect' is already registered"):
         register_target_estimator("perfect")(type("Other", (PerfectTargets,), {}))
     assert register_target_estimator("perfect")(PerfectTargets) is PerfectTargets
 

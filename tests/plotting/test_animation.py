@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import shutil
+
 import matplotlib
 import numpy as np
 import pytest
@@ -76,10 +78,19 @@ def test_pan_lines_without_field_of_view(make_crowd, tmp_path):
 
 
 def test_bad_requests(small, tmp_path):
-    with pytest.raises(FrontviewError, match="needs a path ending in .gif"):
+    with pytest.raises(FrontviewError, match=r"needs a path ending in \.gif"):
         animate(small, tmp_path / "a.png", fmt="gif")
     with pytest.raises(ValueError, match="fps and max_frames must be >= 1"):
         animate(small, tmp_path / "a.gif", fps=0)
     with pytest.raises(ValueError, match="size must be two positive numbers"):
         animate(small, tmp_path / "a.gif", size=(0, 3))
     assert not list(tmp_path.iterdir())
+
+
+@pytest.mark.skipif(shutil.which("ffmpeg") is None, reason="mp4 needs ffmpeg on PATH")
+def test_mp4_through_ffmpeg(small, tmp_path):
+    seen = []
+    out = animate(small, tmp_path / "a.mp4", max_frames=8, size=(3.03, 2.01), dpi=50,
+                  progress=seen.append)
+    data = out.read_bytes()
+    assert data[4:8] == b"ftyp" and seen[-1] == 1.0  # odd pixel sizes are cropped to even

@@ -163,11 +163,11 @@ def test_layout_prediction_never_sees_the_run():
 
 def test_build_static_needs_a_prediction():
     with pytest.raises(PlanningError, match=r"needs PolicyContext\.robots"):
-        make_policy("static", PolicyContext(spec=SPEC))
+        make_policy("static", PolicyContext(spec=SPEC), layout="optimized")
     ctx = PolicyContext(spec=SPEC, robots=[[0, 0, 0]])
     with pytest.raises(PlanningError,
                        match=r"needs PolicyContext\.targets \(or traffic\) and duration"):
-        make_policy("static", ctx)
+        make_policy("static", ctx, layout="optimized")
     assert make_policy("static", ctx, layout="initial").positions is None
 
 
@@ -269,7 +269,7 @@ def test_planner_policies_are_the_paper_scheduler():
     ("energy", {}, UnknownNameError, r"unknown policy 'energy'"),
     ("paper", {"weight": 1.0}, PlanningError,
      r"policy 'paper' has no option 'weight'; did you mean 'energy_weight'\? "
-     r"\(choose from threshold, assignment, energy_weight, hysteresis\)"),
+     r"\(choose from threshold, assignment, energy_weight, hysteresis, hysteresis_distance"),
     ("paper", {"assignment": "energy", "energy_weight": -2.0}, PlanningError,
      "PaperOptions.energy_weight must be >= 0, got -2.0"),
     ("static", {"layout": "grid"}, PlanningError, "StaticOptions.layout must be one of"),

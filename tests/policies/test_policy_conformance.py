@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from frontview import ViewSpec
+from frontview.config import SimConfig
 from frontview.controllers import TrackingController
 from frontview.errors import InputShapeError, PlanningError
 from frontview.policies import (
@@ -18,7 +19,6 @@ from frontview.policies import (
     policy_names,
 )
 from frontview.scheduling import Plan
-from frontview.config import SimConfig
 from frontview.sim import Simulation
 from frontview.targets import ConstantVelocity, RandomWalk
 

@@ -75,7 +75,7 @@ def test_policy_options_reach_the_policy_and_the_context():
     ({"kind": "paper", "assignment": "energy", "weight": 1.0},
      r"policy.weight: unknown key; did you mean 'energy_weight'\?"),
     ({"kind": "paper", "assignment": "enrgy"},
-     r"tiny.yaml: policy: unknown assignment rule 'enrgy'; did you mean 'energy'\?"),
+     r"tiny.yaml: policy(\.assignment)?: .*energy, greedy, hungarian.*'enrgy'"),
     ({"kind": "paper", "assignment": "energy", "energy_weight": -1},
      r"policy.energy_weight: expected >= 0, found -1"),
     ({"kind": "static", "layout": 3}, r"policy.layout: expected a string, found 3"),

@@ -70,3 +70,11 @@ def test_oversized_file_is_refused(tmp_path, monkeypatch):
     path.write_text("name: x\n" * 50)
     with pytest.raises(ScenarioError, match=r"big.yaml: larger than the limit of 100 bytes"):
         load_scenario(path)
+
+
+def test_an_empty_obstacle_mapping_is_a_clean_error():
+    from frontview.world.region import Region
+
+    with pytest.raises(ScenarioError, match=r"world.obstacles\[0\] is an empty mapping"):
+        Region.from_mapping({"boundary": [[0, 0], [4, 0], [4, 4]], "obstacles": [{}]},
+                            where="world")

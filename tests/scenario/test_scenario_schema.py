@@ -257,7 +257,7 @@ def test_duplicate_keys_are_rejected(tmp_path):
 
 def test_unknown_assignment_rule_fails_when_the_file_is_read(tmp_path):
     # a misspelt option is an error whatever else the file says (issue 11)
-    with pytest.raises(ScenarioError, match=r"s\.yaml: policy: .*gredy"):
+    with pytest.raises(ScenarioError, match=r"s\.yaml: policy(\.assignment)?: .*'gredy'"):
         load_changed(tmp_path, lambda d: d.update(policy={"kind": "paper",
                                                            "assignment": "gredy"}))
 

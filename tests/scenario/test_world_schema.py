@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 import yaml
 
-from frontview.errors import ScenarioError
 from frontview.config import IdlePolicy
+from frontview.errors import ScenarioError
 from frontview.scenario import build_policy, build_simulation, load_scenario
 from frontview.targets.visitors import ArrivalProcess, Visitor
 from frontview.world import Region

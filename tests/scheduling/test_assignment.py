@@ -11,15 +11,16 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from frontview import PlanningError
+from frontview.errors import UnknownNameError
 from frontview.scheduling.assignment import (
-    AssignmentRule,
     AssignmentProblem,
+    AssignmentRule,
     EnergyRule,
     apply_hysteresis,
+    assignment_rule_names,
     greedy_match,
     make_assignment_rule,
     optimal_match,
-    assignment_rule_names,
     register_assignment_rule,
 )
 
@@ -189,15 +190,16 @@ def test_registry_lists_the_three_policies():
 
 
 def test_unknown_policy_lists_valid_names():
-    with pytest.raises(PlanningError, match=r"unknown assignment policy 'closest'; "
-                                            r"valid: energy, greedy, hungarian"):
+    with pytest.raises(UnknownNameError, match=r"unknown assignment rule 'closest' "
+                                               r"\(choose from energy, greedy, hungarian\)"):
         make_assignment_rule("closest")
-    with pytest.raises(PlanningError, match=r"did you mean 'hungarian'\?"):
+    with pytest.raises(UnknownNameError, match=r"unknown assignment rule 'hungarain'; "
+                                               r"did you mean 'hungarian'\? \(choose from"):
         make_assignment_rule("hungarain")
 
 
 def test_unknown_policy_option():
-    with pytest.raises(PlanningError, match=r"assignment policy 'energy': .*'w'"):
+    with pytest.raises(PlanningError, match=r"assignment rule 'energy': .*'w'"):
         make_assignment_rule("energy", w=1.0)
 
 
@@ -215,7 +217,8 @@ def test_register_rejects_duplicate_names():
         def match(self, cost):
             return greedy_match(cost)
 
-    with pytest.raises(ValueError, match=r"policy name 'greedy' is empty or already registered"):
+    with pytest.raises(ValueError,
+                       match=r"an assignment rule named 'greedy' is already registered"):
         register_assignment_rule(Copy)
 
 

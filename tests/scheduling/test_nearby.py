@@ -76,8 +76,8 @@ def test_reduced_problem_is_used_and_proved(proofs, policy):
     xs, ys = np.meshgrid(np.arange(50.0), np.arange(40.0))
     robots = np.column_stack([xs.ravel(), ys.ravel()])
     goals = np.random.default_rng(0).uniform(5, 35, (10, 2))
-    fast = assign_nearby(make_assignment_rule(policy), robots, goals, np.zeros(2000), np.full(10, -1),
-                         hysteresis=0.2, hysteresis_distance=0.0)
+    fast = assign_nearby(make_assignment_rule(policy), robots, goals, np.zeros(2000),
+                         np.full(10, -1), hysteresis=0.2, hysteresis_distance=0.0)
     assert proofs and all(ok for _, ok in proofs)
     np.testing.assert_array_equal(
         fast, full_answer(policy, robots, goals, np.zeros(2000), np.full(10, -1)))
@@ -90,8 +90,8 @@ def test_failed_proof_falls_back_to_the_full_problem(proofs, policy):
     rng = np.random.default_rng(1)
     robots = rng.uniform(0, 40, (600, 2))
     goals = 20.0 + rng.uniform(0, 2.5, (12, 2))
-    fast = assign_nearby(make_assignment_rule(policy), robots, goals, np.zeros(600), np.full(12, -1),
-                         hysteresis=0.2, hysteresis_distance=0.0)
+    fast = assign_nearby(make_assignment_rule(policy), robots, goals, np.zeros(600),
+                         np.full(12, -1), hysteresis=0.2, hysteresis_distance=0.0)
     assert proofs and not proofs[-1][1]  # the proof failed ...
     np.testing.assert_array_equal(  # ... and the full problem answered
         fast, full_answer(policy, robots, goals, np.zeros(600), np.full(12, -1)))

@@ -268,8 +268,8 @@ def test_hungarian_never_travels_more_than_greedy():
         ({"hysteresis": -0.1}, r"Planner.hysteresis must be in \[0, 1\), got -0.1"),
         ({"hysteresis_distance": -1.0}, r"Planner.hysteresis_distance must be >= 0, got -1.0"),
         ({"assignment": "nearest"},
-         r"Planner.assignment: unknown assignment policy 'nearest'; "
-         r"valid: energy, greedy, hungarian"),
+         r"Planner.assignment: unknown assignment rule 'nearest' "
+         r"\(choose from energy, greedy, hungarian\)"),
         ({"assignment": 3}, r"Planner.assignment must be a policy name or an AssignmentRule"),
         ({"grouping": "fast"}, r"Planner.grouping must be one of auto, exact, greedy"),
         ({"exact_limit": 20}, r"Planner.exact_limit must be an int in \[1, 12\], got 20"),

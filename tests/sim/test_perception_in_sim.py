@@ -9,6 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from frontview.config import SimConfig
 from frontview.controllers import TrackingController
 from frontview.evaluation import ViewSpec
 from frontview.metrics import (
@@ -26,7 +27,7 @@ from frontview.perception import (
 )
 from frontview.rng import make_rng
 from frontview.scheduling import Planner
-from frontview.sim import SimConfig, Simulator
+from frontview.sim import Simulation
 from frontview.sim.perception_hooks import WithFixedObservers
 from frontview.sim.trace import Trace, _example_trace
 from frontview.targets import ConstantVelocity, RandomWalk
@@ -43,8 +44,8 @@ def targets():
 
 
 def make_sim(**kw):
-    return Simulator(
-        spec=SPEC, planner=Planner(SPEC), controller=TrackingController(), robots=ROBOTS,
+    return Simulation(
+        spec=SPEC, policy=Planner(SPEC), controller=TrackingController(), robots=ROBOTS,
         targets=targets(), config=SimConfig(duration=3.0, dt=0.05, plan_dt=0.5), **kw,
     )
 
@@ -161,8 +162,8 @@ def test_controller_steers_with_the_believed_pose_and_the_planner_sees_it():
     # a robot that believes itself 0.2 m east of its true pose stops when its *belief*
     # reaches the goal (1, 0): its true position is then (0.8, 0)
     planner = FixedGoal([1.0, 0.0])
-    sim = Simulator(
-        spec=SPEC, planner=planner, controller=TrackingController(),
+    sim = Simulation(
+        spec=SPEC, policy=planner, controller=TrackingController(),
         robots=[[0.0, 0.0, 0.0]],
         targets=[ConstantVelocity(start=(1.0, 1.0), velocity=(0, 0), facing=0.0)],
         config=SimConfig(duration=20.0, dt=0.05, plan_dt=0.5), localizer=ShiftedLocalizer(0.2),

@@ -102,3 +102,23 @@ def test_overrides_are_checked(sim):
         sim.step(commands=np.zeros((3, 2)))
     with pytest.raises(ParameterError, match="advance: n must be an int >= 0, got -1"):
         sim.advance(-1)
+
+
+def test_propose_never_sees_the_last_periods_override(sim):
+    sim.reset(seed=0)
+    sim.step(goals={0: (9.0, 9.0)})
+    plan = sim.propose()  # the next period: the override has lapsed
+    want = np.asarray(plan.robot_goals(), dtype=float)[0]
+    got = sim.state.goals[0]
+    assert not np.array_equal(got, [9.0, 9.0])
+    assert np.array_equal(got, want, equal_nan=True)
+
+
+def test_a_recorder_window_costs_only_its_length(sim):
+    sim.reset(seed=0)
+    sim.step()
+    sim.step()
+    whole = sim.recorder.arrays()
+    window = sim.recorder.arrays(start=25)
+    assert np.array_equal(window["robots"], whole["robots"][25:])
+    assert window["t"][0] == whole["t"][25]

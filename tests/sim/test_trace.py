@@ -63,5 +63,6 @@ def test_equals_detects_differences_and_repr():
     assert not a.equals(Trace(**a.arrays(), meta={"name": "other"}))
     assert a.same_arrays(Trace(**a.arrays(), meta={"name": "other"}))
     assert repr(a) == "Trace(name='example', samples=2, t=0..0.1 s, robots=1, targets=1)"
-    assert set(a.arrays()) == set(TRACE_ARRAYS)
+    # the tracking arrays (gospa, target_track, tracks_confirmed) exist only with a tracker
+    assert set(a.arrays()) == set(TRACE_ARRAYS) - {"gospa", "target_track", "tracks_confirmed"}
     assert (a.n_robots, a.n_targets, len(a), a.threshold) == (1, 1, 2, 0.5)

@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from frontview.sim.visitors import ArrivalProcess, Traffic, Visitor, visitor_paths
+from frontview.targets.visitors import ArrivalProcess, Traffic, Visitor, visitor_paths
 from frontview.world import Region
 
 HALL = Region(

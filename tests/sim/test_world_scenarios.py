@@ -13,11 +13,11 @@ import numpy as np
 import pytest
 from matplotlib.patches import PathPatch
 
+from frontview.config import SimConfig
 from frontview.metrics import compute_metrics
 from frontview.plotting.animation import animate
 from frontview.plotting.trajectories import plot_trajectories
 from frontview.scenario import load_scenario, simulate
-from frontview.config import SimConfig
 
 
 def collisions(trace):

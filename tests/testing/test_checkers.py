@@ -75,7 +75,7 @@ class _Speeding(UnicycleBody):
 
 
 def test_a_body_that_breaks_its_limits_fails():
-    with pytest.raises(ConformanceError, match="moved|max_speed"):
+    with pytest.raises(ConformanceError, match=r"moved|max_speed"):
         check_body(_Speeding)
 
 
@@ -91,7 +91,8 @@ def test_a_controller_that_never_stops_fails():
 
 class _Noisy(PerfectTargets):
     def estimate(self, t, true_targets, rng):
-        return np.asarray(true_targets) + np.random.default_rng().normal(size=(len(true_targets), 3))
+        noise = np.random.default_rng().normal(size=(len(true_targets), 3))
+        return np.asarray(true_targets) + noise
 
 
 def test_an_estimator_that_ignores_its_stream_fails():

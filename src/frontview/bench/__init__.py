@@ -33,6 +33,7 @@ SUITES: dict[str, str] = {
     "visibility": "visibility",
     "navigation": "navigation",
     "localization": "localization",
+    "env": "env",
 }
 
 

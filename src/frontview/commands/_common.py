@@ -239,6 +239,10 @@ class FractionProgress:
         if target >= 1000:
             self.bar.close()
 
+    def close(self) -> None:
+        """End the bar (idempotent)."""
+        self.bar.close()
+
 
 def add_animation_options(parser: argparse.ArgumentParser) -> None:
     """``--fps``, ``--max-frames``, ``--start``, ``--stop``, ``--size`` and ``--dpi``."""

@@ -14,6 +14,13 @@ left out) and ``tradeoff.png`` (evaluation against lifetime), or ``.pdf`` /
 atomically; ``--out``'s parent folder must exist. When every seed of a policy
 gives the same run (a scenario without randomness), a warning says so on
 stderr and in ``compare.md``: its intervals have zero width.
+
+With ``--suite NAME`` (instead of SCENARIO) every member of the versioned
+benchmark suite (:data:`frontview.experiments.suite.SUITES`) is run with its
+own seed count (``--seeds`` overrides it only when given; ``--members``
+picks members) and ``suite.md`` (per member: a table with intervals, the
+paired differences against the first policy, the Pareto flags) and
+``suite.csv`` are written into ``--out`` (default ``out/suite-<NAME>/``).
 """
 
 from __future__ import annotations
@@ -82,12 +89,18 @@ def add_parser(subparsers: Any) -> None:
             f"Policies: {', '.join(policy_names())}."
         ),
     )
-    parser.add_argument("scenario", metavar="SCENARIO_OR_NAME",
-                        help="built-in scenario name (see `frontview scenarios`) or YAML path")
+    parser.add_argument("scenario", metavar="SCENARIO_OR_NAME", nargs="?", default=None,
+                        help="built-in scenario name (see `frontview scenarios`) or YAML path "
+                             "(or give --suite)")
+    parser.add_argument("--suite", default=None, metavar="NAME",
+                        help="run a versioned benchmark suite of generated scenarios instead "
+                             "(e.g. v1); writes suite.md and suite.csv")
+    parser.add_argument("--members", default=None, metavar="A,B",
+                        help="with --suite: only these members (comma-separated)")
     parser.add_argument("--policies", required=True, metavar="A,B,C",
                         help=f"comma-separated policy names ({', '.join(policy_names())})")
-    parser.add_argument("--seeds", type=int_type(minimum=1), default=10, metavar="N",
-                        help="seeds per policy (default 10)")
+    parser.add_argument("--seeds", type=int_type(minimum=1), default=None, metavar="N",
+                        help="seeds per policy (default 10; with --suite each member's own)")
     parser.add_argument("--seed-start", type=int_type(minimum=0), default=0, metavar="S",
                         help="first seed (default 0)")
     parser.add_argument("--set", action="append", default=None, metavar="POLICY.OPTION=VALUE",
@@ -119,6 +132,12 @@ def run(args: argparse.Namespace) -> int:
     from ..plotting.output import save_figure
 
     policies = [p.strip() for p in args.policies.split(",") if p.strip()]
+    if (args.suite is None) == (args.scenario is None):
+        raise ParameterError("give a SCENARIO or --suite NAME, not both or neither")
+    if args.suite is not None:
+        return _run_suite(args, policies)
+    if args.seeds is None:
+        args.seeds = 10
     options = parse_options(args.options)
     doc, _ = scenario_document(args.scenario)
     name = str(doc.get("name", args.scenario))
@@ -156,6 +175,42 @@ def run(args: argparse.Namespace) -> int:
     print(cmp.to_text())
     print()
     print(cmp.note())
+    for fname in names:
+        print(f"wrote {out / fname}")
+    return 0
+
+
+def _run_suite(args: argparse.Namespace, policies: list[str]) -> int:
+    """``frontview compare --suite NAME``."""
+    from ..experiments.suite import run_suite, suite_members
+
+    if args.options:
+        raise ParameterError("--set is not used with --suite; give options in --policies "
+                             "(NAME:KEY=VALUE)")
+    only = None if args.members is None else [m.strip() for m in args.members.split(",")
+                                              if m.strip()]
+    suite_members(args.suite, only=only)  # unknown names fail before any run
+    out = args.out if args.out is not None else Path("out") / f"suite-{args.suite}"
+    check_out_folder(out, given=args.out is not None)
+    bars: dict[str, Any] = {}
+
+    def progress(member: str, done: int, total: int) -> None:
+        if member not in bars:
+            bars[member] = progress_for(args.progress, f"suite {args.suite} {member}")
+        if bars[member] is not None:
+            bars[member](done, total)
+
+    with open_executor(args.jobs, args.dask, timeout=args.dask_timeout) as executor, \
+            warnings.catch_warnings():
+        warnings.simplefilter("ignore", IdenticalRunsWarning)
+        report = run_suite(args.suite, policies, only=only, seeds=args.seeds,
+                           executor=executor, max_workers=args.jobs, progress=progress)
+    text = report.to_markdown()
+    with staged_outputs(out, given=args.out is not None) as staging:
+        write_text(staging / "suite.md", text)
+        report.write_csv(staging / "suite.csv")
+        names = sorted(p.name for p in staging.iterdir())
+    print(text)
     for fname in names:
         print(f"wrote {out / fname}")
     return 0

@@ -24,12 +24,21 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from .._io import staged_folder, write_json
-from ..metrics import Metrics, compute_metrics
+from ..metrics import Metrics, compute_metrics, with_reference
+from ..plotting.output import FIGURE_FORMATS
 from ..rng import Seed
-from ..scenario import load_scenario, simulate
+from ..scenario import build_simulation, load_scenario
 from ..sim.trace import Trace
+from ._common import (
+    FractionProgress,
+    add_animation_options,
+    animation_options,
+    check_out_folder,
+    int_type,
+    progress_wanted,
+)
 
-__all__ = ["ProgressBar", "RunResult", "add_parser", "run", "run_scenario", "write_outputs"]
+__all__ = ["RunResult", "add_parser", "run", "run_scenario", "write_outputs"]
 
 
 @dataclass(frozen=True)
@@ -52,64 +61,40 @@ class RunResult:
     trace: Trace
 
 
-class ProgressBar:
-    """A one-line progress bar on a stream, shown only once a run has taken ``delay`` s.
-
-    Parameters
-    ----------
-    stream : text stream
-    label : str
-    width : int
-        Characters of the bar.
-    delay : float
-        Seconds before the bar first appears, so short runs print nothing.
-    """
-
-    def __init__(self, stream: TextIO, label: str, *, width: int = 30, delay: float = 0.5):
-        self.stream, self.label, self.width, self.delay = stream, label, width, delay
-        self.start = time.perf_counter()
-        self.shown = False
-
-    def __call__(self, fraction: float) -> None:
-        elapsed = time.perf_counter() - self.start
-        if elapsed < self.delay and fraction < 1.0:
-            return
-        if fraction >= 1.0 and not self.shown:
-            return  # finished before the bar was worth showing
-        filled = round(self.width * min(max(fraction, 0.0), 1.0))
-        bar = "#" * filled + "." * (self.width - filled)
-        self.stream.write(f"\r{self.label} [{bar}] {100 * fraction:5.1f}%  {elapsed:6.1f} s")
-        if fraction >= 1.0:
-            self.stream.write("\n")
-        self.stream.flush()
-        self.shown = True
-
-
 def write_outputs(
-    trace: Trace, out: Path, *, animate: str | None = None, metrics: Metrics | None = None
+    trace: Trace, out: Path, *, animate: str | None = None, metrics: Metrics | None = None,
+    animation: dict[str, Any] | None = None, figure_format: str = "png",
 ) -> tuple[Path, ...]:
-    """Write a trace's outputs into ``out`` through a staging folder (see the module docstring)."""
+    """Write a trace's outputs into ``out`` through a staging folder (see the module docstring).
+
+    ``animation`` holds the keyword arguments of
+    :func:`frontview.plotting.animation.animate` (fps, frames, size, progress);
+    ``figure_format`` is ``png``, ``pdf`` or ``svg``.
+    """
     from matplotlib.figure import Figure
 
     from ..plotting.animation import animate as write_animation
     from ..plotting.evaluation import plot_evaluation
+    from ..plotting.output import save_figure
     from ..plotting.trajectories import plot_trajectories
 
+    trace = with_reference(trace)
     metrics = compute_metrics(trace) if metrics is None else metrics
     with staged_folder(out) as staging:
-        names = ["trace.npz", "metrics.json", "trajectories.png", "evaluation.png"]
+        ext = figure_format
+        names = ["trace.npz", "metrics.json", f"trajectories.{ext}", f"evaluation.{ext}"]
         trace.save(staging / "trace.npz")
         write_json(staging / "metrics.json", metrics.to_dict())
         fig = Figure(figsize=(9, 6))
         plot_trajectories(trace, ax=fig.add_subplot())
-        fig.savefig(staging / "trajectories.png", dpi=110, bbox_inches="tight")
+        save_figure(fig, staging / f"trajectories.{ext}", dpi=110)
         fig = Figure(figsize=(7.5, 6))
         top, bottom = fig.subplots(2, 1, sharex=True)
         plot_evaluation(trace, axes=[top, bottom])
-        fig.savefig(staging / "evaluation.png", dpi=110, bbox_inches="tight")
+        save_figure(fig, staging / f"evaluation.{ext}", dpi=110)
         if animate is not None:
             name = f"animation.{animate}"
-            write_animation(trace, staging / name, fmt=animate)
+            write_animation(trace, staging / name, fmt=animate, **(animation or {}))
             names.append(name)
     return tuple(out / n for n in names)
 
@@ -121,8 +106,16 @@ def run_scenario(
     seed: Seed = None,
     animate: str | None = None,
     progress: Callable[[float], None] | None = None,
+    animation: dict[str, Any] | None = None,
+    figure_format: str = "png",
+    live: Any = None,
+    on_live_start: Callable[[Any], None] | None = None,
 ) -> RunResult:
     """Load, simulate and write one scenario (the work of ``frontview run``).
+
+    The simulation is a loop over :meth:`frontview.sim.Simulation.step`; with
+    ``live`` (:class:`frontview.viz.live.LiveOptions`) the same run is streamed
+    to Foxglove while it steps, and its trace is the one written.
 
     Parameters
     ----------
@@ -135,12 +128,37 @@ def run_scenario(
     animate : {"gif", "mp4"}, optional
     progress : callable, optional
         Receives the completed fraction of the simulation.
+    animation : dict, optional
+        Options of the animation (see :func:`write_outputs`).
+    figure_format : {"png", "pdf", "svg"}
+    live : LiveOptions, optional
+    on_live_start : callable, optional
+        Called with the live stream once it listens (to print its URL).
     """
     scenario = load_scenario(source)
     folder = Path("out") / scenario.name if out is None else Path(out)
-    trace = simulate(scenario, seed=seed, progress=progress)
+    sim = build_simulation(scenario)
+    run_seed = scenario.seed if seed is None else seed
+    if live is None:
+        sim.reset(run_seed)
+        while not sim.done:
+            sim.step()
+            if progress is not None:
+                progress(sim.fraction)
+    else:
+        from ..viz.live import simulation_prefixes, stream_run
+
+        def prefixes() -> Any:
+            for prefix in simulation_prefixes(sim, seed=run_seed):
+                if progress is not None:
+                    progress(sim.fraction)
+                yield prefix
+
+        stream_run(prefixes(), options=live, on_start=on_live_start)
+    trace = with_reference(sim.trace())
     metrics = compute_metrics(trace)
-    files = write_outputs(trace, folder, animate=animate, metrics=metrics)
+    files = write_outputs(trace, folder, animate=animate, metrics=metrics,
+                          animation=animation, figure_format=figure_format)
     return RunResult(folder, files, metrics, trace)
 
 
@@ -163,10 +181,13 @@ def add_parser(subparsers: Any) -> None:
                         help="built-in scenario name (see `frontview scenarios`) or YAML path")
     parser.add_argument("--out", type=Path, default=None,
                         help="output folder (default: out/<scenario name>/)")
-    parser.add_argument("--seed", type=int, default=None,
+    parser.add_argument("--seed", type=int_type(minimum=0), default=None,
                         help="random seed (default: the scenario's own)")
     parser.add_argument("--animate", choices=WRITERS, default=None,
                         help="also write an animation (mp4 needs ffmpeg on PATH)")
+    parser.add_argument("--figure-format", choices=FIGURE_FORMATS, default="png",
+                        help="format of trajectories.* and evaluation.* (default png)")
+    add_animation_options(parser)
     parser.add_argument("--progress", choices=("auto", "always", "never"), default="auto",
                         help="progress bar on stderr: auto (default) shows it on a terminal "
                              "for runs longer than half a second, always shows it at once")
@@ -185,16 +206,11 @@ def add_parser(subparsers: Any) -> None:
     parser.set_defaults(func=run)
 
 
-def _live(args: argparse.Namespace) -> None:
-    from ..viz.live import LiveOptions, live_scenario
+def _live_options(args: argparse.Namespace) -> Any:
+    from ..viz.live import LiveOptions
 
-    options = LiveOptions(port=args.live_port, wait_for_client=args.live_wait,
-                          speed=args.live_speed if args.live_speed > 0 else None)
-    report = live_scenario(args.scenario, seed=args.seed, options=options,
-                           on_start=lambda s: print(f"live: {s.url} (open it in Foxglove)",
-                                                    flush=True))
-    print(f"live: streamed {report.samples} samples and {report.plans} plans in "
-          f"{report.seconds:.1f} s")
+    return LiveOptions(port=args.live_port, wait_for_client=args.live_wait,
+                       speed=args.live_speed if args.live_speed > 0 else None)
 
 
 class RunInterrupted(KeyboardInterrupt):
@@ -238,13 +254,26 @@ def _interruptible(func: Callable[[argparse.Namespace], int]) -> Callable[..., i
 @_interruptible
 def run(args: argparse.Namespace) -> int:
     """Entry point of ``frontview run``."""
-    show = args.progress == "always" or (args.progress == "auto" and sys.stderr.isatty())
+    if args.out is not None:
+        check_out_folder(args.out)
+    show = progress_wanted(args.progress)
     delay = 0.0 if args.progress == "always" else 0.5
-    bar = ProgressBar(sys.stderr, f"simulating {args.scenario}", delay=delay) if show else None
-    if getattr(args, "live", False):
-        _live(args)
-    result = run_scenario(args.scenario, args.out, seed=args.seed, animate=args.animate,
-                          progress=bar)
+    bar = FractionProgress(sys.stderr, f"simulating {args.scenario}", delay=delay) if show else None
+    animation = animation_options(args)
+    if show and args.animate is not None:
+        animation["progress"] = FractionProgress(sys.stderr, f"rendering animation.{args.animate}",
+                                                 delay=delay)
+    live = _live_options(args) if getattr(args, "live", False) else None
+    try:
+        result = run_scenario(
+            args.scenario, args.out, seed=args.seed, animate=args.animate, progress=bar,
+            animation=animation, figure_format=args.figure_format, live=live,
+            on_live_start=lambda s: print(f"live: {s.url} (open it in Foxglove)", flush=True),
+        )
+    finally:
+        for each in (bar, animation.get("progress")):
+            if each is not None:
+                each.close()
     m = result.metrics
     print(f"{result.trace.meta.get('name')}: mean evaluation {m.mean_evaluation:.3f}, "
           f"coverage {m.coverage:.3f}, cameras used {m.cameras_used_mean:.2f}, "

@@ -3,21 +3,21 @@
 Reads a sweep spec (:mod:`frontview.experiments.sweep` describes the format),
 runs every (grid point, seed) on a local process pool (``--jobs``), in this
 process (``--jobs 1``) or on a Dask cluster (``--dask tcp://HOST:PORT``; the
-workers need frontview installed), with a progress bar on stderr. Writes into
-``--out`` (default ``out/sweep-<name>/``): ``runs.csv`` (one row per run),
-``summary.csv`` (per grid point: n and each metric's mean with its confidence
-interval), the same as ``.parquet`` when pyarrow is importable, and
-``summary.md``. Files are staged beside the folder and moved in one by one
-with atomic renames, so a failed sweep leaves earlier results intact.
+workers need frontview installed), with a progress bar (runs done, ETA) on
+stderr that moves after every run. Writes into ``--out`` (default
+``out/sweep-<name>/``; its parent folder must exist): ``runs.csv`` (one row
+per run), ``summary.csv`` (per grid point: n and each metric's mean with its
+confidence interval), the same as ``.parquet`` when pyarrow is importable,
+and ``summary.md``. The folder is staged beside ``--out`` and swapped in
+atomically, so a failed sweep leaves earlier results intact. When every seed
+of a grid point gives the same run, a warning says so (stderr and
+``summary.md``). ``examples/sweep.yaml`` is a commented example spec.
 """
 
 from __future__ import annotations
 
 import argparse
-import os
-import shutil
 import sys
-import tempfile
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -79,21 +79,17 @@ def open_executor(jobs: int | None, dask: str | None, *, timeout: float = 20.0) 
 
 @contextmanager
 def staged_outputs(out: Path, *, given: bool = True) -> Iterator[Path]:
-    """A staging folder beside ``out``; on success its files are moved into ``out``.
+    """A staging folder beside ``out`` that replaces it atomically on success
+    (:func:`frontview._io.staged_folder`).
 
     ``out`` is created, but its parent folders only when ``given`` is False
     (a default path): see :func:`~frontview.commands._common.check_out_folder`.
     """
+    from .._io import staged_folder
+
     check_out_folder(out, given=given)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{out.name}.staging.", dir=out.parent))
-    try:
+    with staged_folder(out) as staging:
         yield staging
-        out.mkdir(parents=True, exist_ok=True)
-        for item in sorted(staging.iterdir()):
-            os.replace(item, out / item.name)
-    finally:
-        shutil.rmtree(staging, ignore_errors=True)
 
 
 def add_executor_options(parser: argparse.ArgumentParser) -> None:
@@ -135,7 +131,8 @@ def add_parser(subparsers: Any) -> None:
             "over its seeds on a local process pool or a Dask cluster, and write runs.csv, "
             "summary.csv (mean and confidence interval per grid point), their .parquet "
             "versions when pyarrow is importable, and summary.md into --out (default "
-            "out/sweep-<name>/). Outputs are staged and moved in atomically."
+            "out/sweep-<name>/). Outputs are staged and moved in atomically. See "
+            "examples/sweep.yaml for a commented spec."
         ),
     )
     parser.add_argument("spec", metavar="SPEC.yaml", type=Path, help="the sweep spec file")

@@ -10,7 +10,17 @@ the controllers' gains and the target motion models.
 
 from __future__ import annotations
 
+from .faults import FAULT_KINDS, FaultEvent, FaultPlan
 from .idle import DEFAULT_RADIUS, IDLE_POLICIES, IdlePolicy
 from .sim import GOAL_MOTIONS, SimConfig
 
-__all__ = ["DEFAULT_RADIUS", "GOAL_MOTIONS", "IDLE_POLICIES", "IdlePolicy", "SimConfig"]
+__all__ = [
+    "DEFAULT_RADIUS",
+    "FAULT_KINDS",
+    "GOAL_MOTIONS",
+    "IDLE_POLICIES",
+    "FaultEvent",
+    "FaultPlan",
+    "IdlePolicy",
+    "SimConfig",
+]

@@ -54,6 +54,10 @@ class Battery:
         Energy per radian of body rotation, J/rad; default 0.2.
     idle_power : float
         Constant draw of camera, radio and computer, W; default 0.5.
+    sleep_power : float or None
+        Draw of a robot its policy has released and put to sleep (camera off,
+        radio listening), W; default None: the same as ``idle_power`` (no
+        sleep).
 
     Examples
     --------
@@ -71,25 +75,38 @@ class Battery:
     per_meter: float | FloatArray = 5.0
     per_radian: float | FloatArray = 0.2
     idle_power: float | FloatArray = 0.5
+    sleep_power: float | FloatArray | None = None
 
     def __post_init__(self) -> None:
         _check("capacity", self.capacity, strict=True)
         for name in ("per_meter", "per_radian", "idle_power"):
             _check(name, getattr(self, name), strict=False)
+        if self.sleep_power is not None:
+            _check("sleep_power", self.sleep_power, strict=False)
 
     @classmethod
     def stack(cls, items: Sequence[Battery]) -> Battery:
         """One battery object whose fields are ``(M,)`` arrays, robot m from ``items[m]``."""
         if len(items) == 0:
             raise ParameterError("Battery.stack needs at least one robot's battery")
+        def value(item: Battery, name: str) -> Any:
+            if name == "sleep_power" and item.sleep_power is None:
+                return item.idle_power
+            return getattr(item, name)
+
+        if all(i.sleep_power is None for i in items):
+            names = [f.name for f in fields(cls) if f.name != "sleep_power"]
+        else:
+            names = [f.name for f in fields(cls)]
         return cls(**{
-            f.name: np.array([np.asarray(getattr(i, f.name), dtype=np.float64) for i in items])
-            for f in fields(cls)
+            name: np.array([np.asarray(value(i, name), dtype=np.float64) for i in items])
+            for name in names
         })
 
 
 def energy_draw(
-    distance: FloatArray, turned: FloatArray, dt: float, battery: Battery
+    distance: FloatArray, turned: FloatArray, dt: float, battery: Battery, *,
+    asleep: Any = None,
 ) -> FloatArray:
     """Energy used in one step, J, per robot.
 
@@ -101,6 +118,9 @@ def energy_draw(
     dt : float
         Step length, s.
     battery : Battery
+    asleep : ndarray of bool, shape (M,), optional
+        Robots asleep this step: they draw ``sleep_power`` instead of
+        ``idle_power`` (when the battery has one). Default none.
 
     Examples
     --------
@@ -109,6 +129,9 @@ def energy_draw(
     >>> energy_draw(np.array([0.1]), np.array([0.5]), 0.2, Battery()).round(12)
     array([0.7])
     """
-    return (
-        battery.per_meter * distance + battery.per_radian * turned + battery.idle_power * dt
-    )
+    if asleep is None or battery.sleep_power is None:
+        return (
+            battery.per_meter * distance + battery.per_radian * turned + battery.idle_power * dt
+        )
+    idle = np.where(asleep, battery.sleep_power, battery.idle_power)
+    return battery.per_meter * distance + battery.per_radian * turned + idle * dt

@@ -86,6 +86,9 @@ class GeneratorConfig:
     battery_capacity, per_meter, per_radian, idle_power : float
         Every robot's battery (J, J/m, J/rad, W); defaults 3900, 5, 0.2, 0.5
         (:class:`frontview.dynamics.Battery`'s).
+    sleep_power : float or None
+        The battery's draw while asleep (camera off), W (>= 0); default None
+        (not written: no sleep).
     policy : str or None
         A team policy name for the scenario's ``policy`` key; default None.
     world : bool
@@ -123,6 +126,7 @@ class GeneratorConfig:
     per_meter: float = 5.0
     per_radian: float = 0.2
     idle_power: float = 0.5
+    sleep_power: float | None = None
     policy: str | None = None
     world: bool = False
 
@@ -147,6 +151,8 @@ class GeneratorConfig:
             _number(name, getattr(self, name), strict=True)
         for name in ("turn_std", "margin", "hysteresis", "per_meter", "per_radian", "idle_power"):
             _number(name, getattr(self, name), strict=False)
+        if self.sleep_power is not None:
+            _number("sleep_power", self.sleep_power, strict=False)
         if self.target_motion not in TARGET_MOTIONS:
             raise ParameterError(
                 f"GeneratorConfig.target_motion must be one of {TARGET_MOTIONS}, "
@@ -387,7 +393,8 @@ def generate_scenario(config: GeneratorConfig, *, seed: int) -> GeneratedScenari
         "robot_defaults": {
             "max_speed": cfg.robot_speed,
             "battery": {"capacity": cfg.battery_capacity, "per_meter": cfg.per_meter,
-                        "per_radian": cfg.per_radian, "idle_power": cfg.idle_power},
+                        "per_radian": cfg.per_radian, "idle_power": cfg.idle_power,
+                        **({} if cfg.sleep_power is None else {"sleep_power": cfg.sleep_power})},
         },
         "robots": [{"position": [round(float(x), 4), round(float(y), 4)],
                     "heading_deg": round(float(hd), 3)}

@@ -72,7 +72,8 @@ __all__ = [
 METRIC_COLUMNS = (
     "mean_evaluation", "coverage", "cameras_used_mean", "energy_max_share", "lifetime",
     "lifetime_censored", "first_depletion", "depleted", "handoffs", "acquisitions", "losses",
-    "energy_total", "distance_total",
+    "energy_total", "distance_total", "bound", "efficiency", "handoffs_per_target_minute",
+    "camera_changes_per_target_minute",
 )
 """Per-run metric columns (see :mod:`frontview.metrics`); ``energy_total`` and
 ``distance_total`` sum the per-robot values; ``first_depletion`` is None (an

@@ -19,6 +19,7 @@ from .scores import (
     team_lifetime,
     windowed_coverage,
 )
+from .tracking import identity_switches, time_to_track, track_purity, tracking_scores
 
 __all__ = [
     "LIFETIME_LEVEL",
@@ -28,12 +29,16 @@ __all__ = [
     "Metrics",
     "compute_metrics",
     "first_good_view",
+    "identity_switches",
     "robot_heading_rmse",
     "robot_position_rmse",
     "single_camera_reference",
     "target_facing_rmse",
     "target_position_rmse",
     "team_lifetime",
+    "time_to_track",
+    "track_purity",
+    "tracking_scores",
     "windowed_coverage",
     "with_reference",
 ]

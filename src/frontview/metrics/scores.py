@@ -32,6 +32,20 @@ is present at every sample and nothing changes.
 ``robot_position_rmse``, ``robot_heading_rmse``, ``target_position_rmse``, ``target_facing_rmse``
     Estimation errors of the perception in the loop (0 with perfect perception;
     see the functions of the same names); None where nothing was estimated.
+``bound``, ``efficiency``
+    The reference bound (what a team that moves instantly would get with the
+    policy's own groups: :func:`frontview.metrics.bound.reference_bound`) and
+    ``mean_evaluation / bound`` (None without a bound).
+``handoffs_per_target_minute``, ``camera_changes_per_target_minute``
+    Handoffs, and the summed changes of the number of cameras used between
+    planning steps, per target per minute of presence
+    (:func:`frontview.metrics.bound.churn`).
+``gospa_mean``, ``identity_switches``, ``identity_switches_per_target``, ``track_purity``, ``time_to_track_mean``, ``time_to_track_share``, ``tracks_confirmed_mean``
+    With a tracker (None without one): mean GOSPA, identity switches (in all
+    and per target that appeared), track purity, the mean time from a
+    target's entry to its first confirmed track (over the targets that got
+    one) and the share that did, and the mean number of confirmed tracks
+    (:mod:`frontview.metrics.tracking`).
 ``cameras_used_mean``
     Mean over samples of the number of robots observing at least one target.
 ``handoffs``
@@ -98,6 +112,7 @@ import numpy as np
 from .._validate import FloatArray
 from ..errors import ParameterError
 from ..sim.trace import Trace
+from .tracking import tracking_scores
 
 __all__ = [
     "LIFETIME_LEVEL",
@@ -150,6 +165,17 @@ class Metrics:
     robot_heading_rmse: float | None = None
     target_position_rmse: float | None = None
     target_facing_rmse: float | None = None
+    gospa_mean: float | None = None
+    identity_switches: int | None = None
+    identity_switches_per_target: float | None = None
+    track_purity: float | None = None
+    time_to_track_mean: float | None = None
+    time_to_track_share: float | None = None
+    tracks_confirmed_mean: float | None = None
+    bound: float | None = None
+    efficiency: float | None = None
+    handoffs_per_target_minute: float = 0.0
+    camera_changes_per_target_minute: float = 0.0
 
     def to_dict(self) -> dict[str, Any]:
         """A JSON-ready dict (tuples become lists)."""
@@ -399,7 +425,19 @@ def compute_metrics(
         first_good_view_share=float(got.mean()) if got.size else 0.0,
         targets_present_mean=float(present.sum(axis=1).mean()) if len(trace) else 0.0,
         **{name: _finite_or_none(fn(trace)) for name, fn in _ESTIMATION_ERRORS.items()},
+        **tracking_scores(trace),
+        **_bound_and_churn(trace, float(ev.mean()) if ev.size else 0.0),
     )
+
+
+def _bound_and_churn(trace: Trace, mean_evaluation: float) -> dict[str, Any]:
+    from .bound import churn, efficiency, reference_bound
+
+    bound = reference_bound(trace)
+    moves = churn(trace)
+    return {"bound": bound, "efficiency": efficiency(mean_evaluation, bound),
+            "handoffs_per_target_minute": moves.handoffs_per_target_minute,
+            "camera_changes_per_target_minute": moves.camera_changes_per_target_minute}
 
 
 def _finite_or_none(value: float) -> float | None:

@@ -13,6 +13,10 @@ removes that assumption.
   (:func:`maximum_likelihood_position`), fault detection and isolation
   (:func:`fault_tolerant_position`), and :class:`RobotLocalizer`, which puts them
   together step by step.
+* Tracking from measurements only: :class:`MultiTargetTracker` (``"gnn"``)
+  takes the :mod:`frontview.sensors` camera scans and the believed camera
+  poses, and manages tracks (M-of-N birth, coasting, death after silence);
+  :func:`gospa` scores tracks against the truth.
 * ``"perfect"`` stand-ins (:class:`PerfectTargets`, :class:`PerfectLocalizer`)
   and registries (:func:`make_target_estimator`, :func:`make_localizer`) let a
   scenario choose.
@@ -21,7 +25,14 @@ removes that assumption.
 from __future__ import annotations
 
 from .association import Association, associate, default_gate, mahalanobis2
-from .base import LOCALIZERS, TARGET_ESTIMATORS, LocalizerBase, TargetEstimatorBase
+from .base import (
+    LOCALIZERS,
+    TARGET_ESTIMATORS,
+    TRACKERS,
+    LocalizerBase,
+    TargetEstimatorBase,
+    TrackerBase,
+)
 from .dead_reckoning import DeadReckoning, OdometryModel, body_increments, integrate
 from .estimator import EstimateStep, PerfectTargets, TargetEstimator, TrackerParams
 from .faults import (
@@ -32,6 +43,7 @@ from .faults import (
     detection_rates,
     fault_tolerant_position,
 )
+from .gospa import Gospa, gospa, match_targets
 from .localization import LocalizationResult, eq6_cost, maximum_likelihood_position
 from .localizer import FixReport, LocalizerParams, PerfectLocalizer, RobotLocalizer
 from .ranging import (
@@ -42,12 +54,14 @@ from .ranging import (
     ping_schedule,
     speed_of_sound,
 )
-from .registry import make_localizer, make_target_estimator
+from .registry import make_localizer, make_target_estimator, make_tracker
 from .sensor import Detections, TargetSensor, observe_targets
+from .tracker import MultiTargetTracker, TrackerOptions, TrackSet, place_detections
 
 __all__ = [
     "LOCALIZERS",
     "TARGET_ESTIMATORS",
+    "TRACKERS",
     "Association",
     "DeadReckoning",
     "DetectionRates",
@@ -57,9 +71,11 @@ __all__ = [
     "FaultGenerator",
     "FaultTolerantFix",
     "FixReport",
+    "Gospa",
     "LocalizationResult",
     "LocalizerBase",
     "LocalizerParams",
+    "MultiTargetTracker",
     "OdometryModel",
     "PerfectLocalizer",
     "PerfectTargets",
@@ -70,6 +86,9 @@ __all__ = [
     "TargetEstimator",
     "TargetEstimatorBase",
     "TargetSensor",
+    "TrackSet",
+    "TrackerBase",
+    "TrackerOptions",
     "TrackerParams",
     "associate",
     "body_increments",
@@ -77,13 +96,17 @@ __all__ = [
     "detection_rates",
     "eq6_cost",
     "fault_tolerant_position",
+    "gospa",
     "integrate",
     "mahalanobis2",
     "make_localizer",
     "make_target_estimator",
+    "make_tracker",
+    "match_targets",
     "maximum_likelihood_position",
     "measure_ranges",
     "observe_targets",
+    "place_detections",
     "ping_schedule",
     "speed_of_sound",
 ]

@@ -79,7 +79,8 @@ class Association:
 def mahalanobis2(predicted: Any, innovation_cov: Any, detections: Any, det_var: Any) -> FloatArray:
     """Squared Mahalanobis distances ``(N, K)`` between detections and predicted tracks.
 
-    The innovation covariance of pair (n, k) is ``S_k + det_var[n] I``.
+    The innovation covariance of pair (n, k) is ``S_k + det_var[n] I``, or
+    ``S_k + det_var[n]`` when ``det_var`` holds full (N, 2, 2) covariances.
 
     Examples
     --------
@@ -93,11 +94,17 @@ def mahalanobis2(predicted: Any, innovation_cov: Any, detections: Any, det_var: 
             f"innovation_cov must have shape ({pred.shape[0]}, 2, 2), got shape {cov.shape}"
         )
     det = as_matrix(detections, "detections", 2)
-    var = np.broadcast_to(np.asarray(det_var, dtype=float), (det.shape[0],))
-    # the entries of S_k + var_n I, (N, K) each, without building (N, K, 2, 2)
-    a = cov[None, :, 0, 0] + var[:, None]
-    b = np.broadcast_to(cov[None, :, 0, 1], a.shape)
-    d = cov[None, :, 1, 1] + var[:, None]
+    raw = np.asarray(det_var, dtype=float)
+    if raw.ndim == 3:  # full detection covariances R_n, (N, 2, 2)
+        a = cov[None, :, 0, 0] + raw[:, None, 0, 0]
+        b = cov[None, :, 0, 1] + raw[:, None, 0, 1]
+        d = cov[None, :, 1, 1] + raw[:, None, 1, 1]
+    else:
+        var = np.broadcast_to(raw, (det.shape[0],))
+        # the entries of S_k + var_n I, (N, K) each, without building (N, K, 2, 2)
+        a = cov[None, :, 0, 0] + var[:, None]
+        b = np.broadcast_to(cov[None, :, 0, 1], a.shape)
+        d = cov[None, :, 1, 1] + var[:, None]
     dx = det[:, None, 0] - pred[None, :, 0]
     dy = det[:, None, 1] - pred[None, :, 1]
     return (d * dx * dx - 2.0 * b * dx * dy + a * dy * dy) / (a * d - b * b)
@@ -121,8 +128,8 @@ def associate(
     innovation_cov : array_like, shape (K, 2, 2)
         Track position covariances ``H P H^T`` (the detection noise is added here).
     detections : array_like, shape (N, 2)
-    det_var : array_like, shape (N,)
-        Isotropic variance of each detection.
+    det_var : array_like, shape (N,) or (N, 2, 2)
+        Isotropic variance, or full covariance, of each detection.
     sensor : array_like of int, shape (N,)
         The robot that made each detection.
     gate : float, optional

@@ -27,10 +27,13 @@ from .._validate import FloatArray
 __all__ = [
     "LOCALIZERS",
     "TARGET_ESTIMATORS",
+    "TRACKERS",
     "LocalizerBase",
     "TargetEstimatorBase",
+    "TrackerBase",
     "register_localizer",
     "register_target_estimator",
+    "register_tracker",
 ]
 
 
@@ -67,10 +70,55 @@ class TargetEstimatorBase(ABC):
         """Forget all tracks."""
 
 
-class LocalizerBase(ABC):
-    """What the simulator needs from a robot localizer."""
+class TrackerBase(ABC):
+    """What the simulator needs from a multi-target tracker: measurements in, tracks out.
+
+    A tracker never sees the truth: :meth:`update` gets a sensor's scan (for
+    example a :class:`~frontview.sensors.CameraScan`) and the team's beliefs
+    about its cameras (:class:`~frontview.sensors.Viewpoints`), and returns
+    its tracks (:class:`~frontview.perception.TrackSet`).
+    """
 
     name: ClassVar[str] = ""
+    consumes: ClassVar[type] = object
+
+    @abstractmethod
+    def update(self, scan: Any, views: Any) -> Any:
+        """Predict to ``scan.time``, take in the scan, return the :class:`TrackSet`."""
+
+    @abstractmethod
+    def tracks(self) -> Any:
+        """The current :class:`TrackSet` (as of the last scan)."""
+
+    @abstractmethod
+    def reset(self) -> None:
+        """Forget all tracks."""
+
+
+class LocalizerBase(ABC):
+    """What the simulator needs from a robot localizer.
+
+    The simulator feeds :meth:`localize` the readings of a pose sensor (the
+    one :meth:`default_sensor` describes, unless a scenario names another that
+    produces what the localizer ``consumes``). :meth:`update` is the older
+    entry point that measures the truth itself, for experiments.
+    """
+
+    name: ClassVar[str] = ""
+    consumes: ClassVar[type] = object
+
+    def localize(self, readings: Any) -> FloatArray:
+        """Estimated poses ``(M, 3)`` from one step's readings."""
+        raise NotImplementedError(f"{type(self).__name__} does not localize from readings")
+
+    def default_sensor(self, beacons: Any = None) -> Any:
+        """The pose sensor this localizer is usually fed by."""
+        raise NotImplementedError(f"{type(self).__name__} names no default sensor")
+
+    @property
+    def covariance(self) -> FloatArray:
+        """Pose covariance ``(M, 3, 3)`` of the last estimates."""
+        raise NotImplementedError
 
     @abstractmethod
     def update(self, t: float, true_poses: Any, rng: np.random.Generator) -> FloatArray:
@@ -83,6 +131,9 @@ class LocalizerBase(ABC):
 
 TARGET_ESTIMATORS: Registry[TargetEstimatorBase] = Registry("target estimator")
 """Registered target estimators by name (``perfect``, ``kalman``)."""
+
+TRACKERS: Registry[TrackerBase] = Registry("tracker")
+"""Registered multi-target trackers by name (``gnn``)."""
 
 LOCALIZERS: Registry[LocalizerBase] = Registry("localizer")
 """Registered robot localizers by name (``perfect``, ``beacon``)."""
@@ -101,6 +152,11 @@ def _register(registry: Registry[Any], name: str) -> Callable[[_T], _T]:
 def register_target_estimator(name: str) -> Callable[[_T], _T]:
     """Class decorator: register a :class:`TargetEstimatorBase` under ``name``."""
     return _register(TARGET_ESTIMATORS, name)
+
+
+def register_tracker(name: str) -> Callable[[_T], _T]:
+    """Class decorator: register a :class:`TrackerBase` under ``name``."""
+    return _register(TRACKERS, name)
 
 
 def register_localizer(name: str) -> Callable[[_T], _T]:

@@ -92,15 +92,24 @@ def cv_predict(
     return new_mean, new_cov
 
 
+def _as_r(r_var: Any, k: int) -> FloatArray:
+    """Measurement covariances ``(K, 2, 2)`` from isotropic variances (K,) / a scalar, or as given."""
+    r = np.asarray(r_var, dtype=float)
+    if r.ndim == 3:
+        return np.broadcast_to(r, (k, 2, 2))
+    return np.broadcast_to(r, (k,)).reshape(-1, 1, 1) * np.eye(2)
+
+
 def position_innovation(
     mean: FloatArray, cov: FloatArray, z: Any, r_var: Any
 ) -> tuple[FloatArray, FloatArray]:
     """Innovation ``z - H x`` (K, 2) and its covariance ``H P H^T + R`` (K, 2, 2).
 
-    ``r_var`` is the isotropic measurement variance per track, shape (K,) or scalar.
+    ``r_var`` is the isotropic measurement variance per track, shape (K,) or
+    scalar, or full measurement covariances (K, 2, 2).
     """
     nu = np.asarray(z, dtype=float) - mean[:, :2]
-    s = cov[:, :2, :2] + np.asarray(r_var, dtype=float).reshape(-1, 1, 1) * np.eye(2)
+    s = cov[:, :2, :2] + _as_r(r_var, mean.shape[0])
     return nu, s
 
 
@@ -122,8 +131,8 @@ def position_update(
     cov : ndarray, shape (K, 4, 4)
     z : array_like, shape (K, 2)
         Measured positions (ignored where ``mask`` is False; may be NaN there).
-    r_var : float or array_like, shape (K,)
-        Isotropic measurement variance.
+    r_var : float or array_like, shape (K,) or (K, 2, 2)
+        Isotropic measurement variance, or full measurement covariances.
     mask : array_like of bool, shape (K,), optional
         Which tracks have a measurement (default all).
 
@@ -146,16 +155,23 @@ def position_update(
     k = mean.shape[0]
     sel = np.ones(k, dtype=bool) if mask is None else np.asarray(mask, dtype=bool)
     z_arr = np.where(sel[:, None], np.asarray(z, dtype=float), mean[:, :2])
-    r = np.broadcast_to(np.asarray(r_var, dtype=float), (k,))
-    r = np.where(sel, r, 1.0)
-    nu, s = position_innovation(mean, cov, z_arr, r)
+    raw = np.asarray(r_var, dtype=float)
+    if raw.ndim == 3:  # full covariances: an identity where there is no measurement
+        r_full = np.where(sel[:, None, None], np.broadcast_to(raw, (k, 2, 2)), np.eye(2))
+        nu, s = position_innovation(mean, cov, z_arr, r_full)
+    else:
+        r = np.where(sel, np.broadcast_to(raw, (k,)), 1.0)
+        nu, s = position_innovation(mean, cov, z_arr, r)
     gain = cov[:, :, :2] @ _inv2(s)  # (K, 4, 2)
     new_mean = mean + np.einsum("kij,kj->ki", gain, nu)
     # Joseph form: (I - K H) P (I - K H)^T + K R K^T
     ikh = np.broadcast_to(np.eye(4), (k, 4, 4)).copy()
     ikh[:, :, :2] -= gain
     new_cov = ikh @ cov @ np.swapaxes(ikh, 1, 2)
-    new_cov += r[:, None, None] * (gain @ np.swapaxes(gain, 1, 2))
+    if raw.ndim == 3:
+        new_cov += gain @ r_full @ np.swapaxes(gain, 1, 2)
+    else:
+        new_cov += r[:, None, None] * (gain @ np.swapaxes(gain, 1, 2))
     new_cov = 0.5 * (new_cov + np.swapaxes(new_cov, 1, 2))
     return (
         np.where(sel[:, None], new_mean, mean),

@@ -35,14 +35,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
 from .._validate import FloatArray, as_matrix, non_negative, positive
 from ..errors import InputShapeError, ParameterError, ParameterTypeError
+from ..sensors.measurements import PoseReadings
 from .base import LocalizerBase, register_localizer
-from .dead_reckoning import DeadReckoning, OdometryModel, body_increments, wrap_angle
+from .dead_reckoning import DeadReckoning, OdometryModel, wrap_angle
 from .faults import (
     DetectionRates,
     FaultDetector,
@@ -51,7 +52,7 @@ from .faults import (
     fault_tolerant_position,
 )
 from .localization import Start, maximum_likelihood_position
-from .ranging import RangeMeasurements, RangingModel, measure_ranges, ping_schedule
+from .ranging import RangeMeasurements, RangingModel
 
 __all__ = ["FixReport", "LocalizerParams", "PerfectLocalizer", "RobotLocalizer"]
 
@@ -204,30 +205,53 @@ class RobotLocalizer(LocalizerBase):
     True
     """
 
+    consumes: ClassVar[type] = PoseReadings
+
     def __init__(self, beacons: Any, params: LocalizerParams | None = None) -> None:
         self.params = LocalizerParams() if params is None else params
         if not isinstance(self.params, LocalizerParams):
             raise ParameterTypeError(f"params must be LocalizerParams, got {self.params!r}")
-        self.set_beacons(beacons)
+        self.sensor = self.default_sensor(beacons)
         self.reset()
+
+    def default_sensor(self, beacons: Any = None) -> Any:
+        """The :class:`~frontview.sensors.BeaconSensor` these params describe.
+
+        :meth:`update` measures with it; the simulator builds one per run.
+        """
+        from ..sensors.beacon import BeaconSensor  # sensors import perception's models
+
+        p = self.params
+        return BeaconSensor(
+            self.beacons if beacons is None else beacons, ranging=p.ranging,
+            odometry=p.odometry, faults=p.faults, fix_interval=p.fix_interval,
+            initial_sigma=p.initial_sigma, initial_heading_sigma=p.initial_heading_sigma,
+        )
+
+    @property
+    def beacons(self) -> FloatArray:
+        """Beacon positions ``(B, 2)``."""
+        return self.sensor.beacons
+
+    @property
+    def schedule(self) -> Any:
+        """The ping schedule of the beacon sensor."""
+        return self.sensor.schedule
+
+    @property
+    def fix_interval(self) -> float:
+        """Seconds between fixes."""
+        return float(self.sensor.fix_interval)
 
     def set_beacons(self, beacons: Any) -> None:
         """Replace the beacon positions ``(B, 2)`` used from the next fix on."""
-        bcn = as_matrix(beacons, "beacons", 2)
-        if bcn.shape[0] < 1:
-            raise InputShapeError("beacons must hold at least one beacon, got shape (0, 2)")
-        self.beacons = bcn
-        self.schedule = ping_schedule(bcn.shape[0], self.params.ranging)
-        self.fix_interval = (
-            self.schedule.cycle if self.params.fix_interval is None else self.params.fix_interval
-        )
+        self.sensor.set_beacons(beacons)
 
     def reset(self) -> None:
         """Forget all state; the next :meth:`update` starts afresh."""
+        self.sensor.reset()
         self._dr: DeadReckoning | None = None
-        self._true: FloatArray | None = None
         self._time = -math.inf
-        self._next_fix = -math.inf
         self._anchor = np.empty((0, 2))
         self._dr_travel = np.empty((0, 2))
         self._fix_travel = np.empty((0, 2))
@@ -238,7 +262,10 @@ class RobotLocalizer(LocalizerBase):
         self.dead_reckoning_rates = DetectionRates(0, 0, 0, 0)
 
     def update(self, t: float, true_poses: Any, rng: np.random.Generator) -> FloatArray:
-        """Advance to time ``t`` with the robots at ``true_poses``; return estimated poses.
+        """Measure with :attr:`sensor` and :meth:`localize`: true poses in, estimates out.
+
+        A convenience for experiments outside the simulator (which measures
+        with its own sensor stage and calls :meth:`localize`).
 
         Parameters
         ----------
@@ -253,35 +280,40 @@ class RobotLocalizer(LocalizerBase):
         ndarray, shape (M, 3)
             Estimated ``(x, y, heading)``.
         """
-        poses = as_matrix(true_poses, "true_poses", 3, min_width=True)[:, :3]
-        if not math.isfinite(t):
-            raise ParameterError(f"t must be finite, got {t!r}")
+        return self.localize(self.sensor.measure(t, true_poses, rng))
+
+    @property
+    def covariance(self) -> FloatArray:
+        """Pose covariance ``(M, 3, 3)`` of the current estimates (dead reckoning + fixes)."""
+        return self._reckoner().covariance.copy()
+
+    def localize(self, readings: PoseReadings) -> FloatArray:
+        """Advance with one step's :class:`~frontview.sensors.PoseReadings`; estimated poses.
+
+        Odometry is integrated, and a fix (eq. 6, through the residual tests
+        unless ``detector`` is None) is made whenever the readings carry ranges.
+        """
+        if not isinstance(readings, PoseReadings):
+            raise ParameterTypeError(f"readings must be PoseReadings, got {readings!r}")
+        t = readings.time
         if t < self._time:
             raise ParameterError(f"t must not decrease: got {t!r} after {self._time!r}")
-        p = self.params
-        if self._dr is None or self._true is None:
-            self._start(poses, rng)
-            self._next_fix = t  # the first fix is at once
-        else:
-            if poses.shape != self._true.shape:
-                raise InputShapeError(
-                    f"true_poses must keep shape {self._true.shape}, got {poses.shape}"
-                )
-            ds, dth = body_increments(self._true, poses)
-            phantom = p.faults.collisions(len(ds), rng)
-            phantom = np.where(np.abs(ds) > 1e-9, phantom, 0.0)  # a still robot cannot slip
-            meas_s, meas_th = p.odometry.sample(ds, dth, rng, phantom=phantom)
+        if self._dr is None or readings.start is not None:
+            if readings.start is None:
+                raise ParameterError("the first readings must carry the start poses")
+            self._start(np.asarray(readings.start, dtype=np.float64))
+        elif readings.odometry is not None:
+            meas_s, meas_th = readings.odometry
             before = self._dr.poses[:, :2].copy()
             self._dr.step(meas_s, meas_th)
             moved = self._dr.poses[:, :2] - before
             self._dr_travel += moved
             self._fix_travel += moved
-            self._phantom += phantom
-        self._true = poses.copy()
+            if readings.injected_collision is not None:  # diagnostics only
+                self._phantom += readings.injected_collision
         self._time = t
-        if t >= self._next_fix - 1e-9:
-            self._fix(t, poses, rng)
-            self._next_fix = max(self._next_fix + self.fix_interval, t + 0.5 * self.fix_interval)
+        if readings.ranges is not None:
+            self._fix(t, readings)
         return self._reckoner().poses.copy()
 
     def _reckoner(self) -> DeadReckoning:
@@ -289,13 +321,9 @@ class RobotLocalizer(LocalizerBase):
             raise RuntimeError("RobotLocalizer has no state yet: call update() first")
         return self._dr
 
-    def _start(self, poses: FloatArray, rng: np.random.Generator) -> None:
+    def _start(self, start: FloatArray) -> None:
         p = self.params
-        m = poses.shape[0]
-        noise = rng.standard_normal((m, 3))
-        start = poses.copy()
-        start[:, :2] += p.initial_sigma * noise[:, :2]
-        start[:, 2] = wrap_angle(start[:, 2] + p.initial_heading_sigma * noise[:, 2])
+        m = start.shape[0]
         self._dr = DeadReckoning(
             start, p.odometry, position_sigma=max(p.initial_sigma, _MIN_PRIOR_SIGMA),
             heading_sigma=p.initial_heading_sigma,
@@ -305,17 +333,20 @@ class RobotLocalizer(LocalizerBase):
         self._fix_travel = np.zeros((m, 2))
         self._phantom = np.zeros(m)
 
-    def _fix(self, t: float, poses: FloatArray, rng: np.random.Generator) -> None:
+    def _fix(self, t: float, readings: PoseReadings) -> None:
         p = self.params
         dr = self._reckoner()
-        m, nb = poses.shape[0], self.beacons.shape[0]
-        excess = p.faults.multipath((m, nb), rng)
-        meas = measure_ranges(poses, self.beacons, p.ranging, rng, excess=excess)
+        meas = readings.ranges
+        beacons = np.asarray(readings.beacons, dtype=np.float64)
+        m, nb = dr.poses.shape[0], beacons.shape[0]
+        excess = np.asarray(meas.excess)  # diagnostics only (injected faults)
+        true_pos = (np.full((m, 2), np.nan) if readings.true_poses is None
+                    else np.asarray(readings.true_poses, dtype=np.float64)[:, :2])
         prior = dr.poses[:, :2].copy()
         sigma = np.maximum(dr.position_sigma, _MIN_PRIOR_SIGMA)
         if p.detector is None:
             fix = maximum_likelihood_position(
-                prior, sigma, self.beacons, meas.mean, meas.sigma, valid=meas.valid, start=p.start
+                prior, sigma, beacons, meas.mean, meas.sigma, valid=meas.valid, start=p.start
             )
             position, cov, ok = fix.position, fix.covariance, fix.determined
             flag_r = np.zeros((m, nb), dtype=bool)
@@ -323,7 +354,7 @@ class RobotLocalizer(LocalizerBase):
             verified = ok
         else:
             ft = fault_tolerant_position(
-                prior, sigma, self.beacons, meas.mean, meas.sigma, valid=meas.valid,
+                prior, sigma, beacons, meas.mean, meas.sigma, valid=meas.valid,
                 travel=self._fix_travel, detector=p.detector,
             )
             position, cov, ok = ft.position, ft.covariance, ft.chosen.determined
@@ -339,7 +370,7 @@ class RobotLocalizer(LocalizerBase):
         self._correct_heading(ok)
         report = FixReport(
             time=float(t), prior=prior, position=dr.poses[:, :2].copy(),
-            true_position=poses[:, :2].copy(), ranges=meas, flagged_range=flag_r,
+            true_position=true_pos.copy(), ranges=meas, flagged_range=flag_r,
             flagged_dead_reckoning=flag_dr, injected_multipath=(excess > 0) & meas.valid,
             injected_collision=self._phantom > 0,
         )
@@ -382,9 +413,33 @@ class PerfectLocalizer(LocalizerBase):
     array([[1. , 2. , 0.5]])
     """
 
+    consumes: ClassVar[type] = PoseReadings
+
+    def __init__(self) -> None:
+        self._poses = np.empty((0, 3))
+
     def reset(self) -> None:
         """Nothing to forget."""
+        self._poses = np.empty((0, 3))
 
     def update(self, t: float, true_poses: Any, rng: np.random.Generator) -> FloatArray:
         """Return the true ``(x, y, heading)``."""
         return as_matrix(true_poses, "true_poses", 3, min_width=True)[:, :3].copy()
+
+    def default_sensor(self, beacons: Any = None) -> Any:
+        """A :class:`~frontview.sensors.PerfectPoseSensor`."""
+        from ..sensors.beacon import PerfectPoseSensor
+
+        return PerfectPoseSensor()
+
+    def localize(self, readings: PoseReadings) -> FloatArray:
+        """The exact poses of a perfect reading."""
+        if readings.start is None:
+            raise ParameterError("PerfectLocalizer needs readings with the poses (start)")
+        self._poses = np.asarray(readings.start, dtype=np.float64)[:, :3].copy()
+        return self._poses.copy()
+
+    @property
+    def covariance(self) -> FloatArray:
+        """Zeros ``(M, 3, 3)``: the poses are exact."""
+        return np.zeros((self._poses.shape[0], 3, 3))

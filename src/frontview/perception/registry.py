@@ -1,16 +1,34 @@
-"""Target estimators and robot localizers by name: ``perception.targets`` and
-``perception.localization`` in scenario files."""
+"""Trackers, target estimators and robot localizers by name: ``perception.tracker``
+and ``perception.localizer`` in scenario files."""
 
 from __future__ import annotations
 
 from typing import Any
 
-from . import estimator, localizer
-from .base import LOCALIZERS, TARGET_ESTIMATORS, LocalizerBase, TargetEstimatorBase
+from . import estimator, localizer, tracker
+from .base import (
+    LOCALIZERS,
+    TARGET_ESTIMATORS,
+    TRACKERS,
+    LocalizerBase,
+    TargetEstimatorBase,
+    TrackerBase,
+)
 
-__all__ = ["make_localizer", "make_target_estimator"]
+__all__ = ["make_localizer", "make_target_estimator", "make_tracker"]
 
-del estimator, localizer  # imported to fill the registries
+del estimator, localizer, tracker  # imported to fill the registries
+
+
+def make_tracker(name: str, **kwargs: Any) -> TrackerBase:
+    """Build the multi-target tracker registered as ``name`` (``"gnn"``) with its options.
+
+    Examples
+    --------
+    >>> make_tracker("gnn", confirm_hits=2).options.confirm_hits
+    2
+    """
+    return TRACKERS.make(name, **kwargs)
 
 
 def make_target_estimator(name: str, **kwargs: Any) -> TargetEstimatorBase:

@@ -94,7 +94,8 @@ def _wedges(rb: np.ndarray, fov: float, reach: float, n: int = 10) -> np.ndarray
 class _Scene:
     """The figure with its static background and the moving artists of every frame."""
 
-    def __init__(self, trace: Trace, *, size: Sequence[float] | None, dpi: int) -> None:
+    def __init__(self, trace: Trace, *, size: Sequence[float] | None, dpi: int,
+                 frames: np.ndarray | None = None) -> None:
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.collections import LineCollection, PathCollection, PolyCollection
         from matplotlib.figure import Figure
@@ -112,6 +113,7 @@ class _Scene:
         )
 
         self.trace = trace
+        self.frames = np.arange(len(trace)) if frames is None else np.asarray(frames)
         world = trace.world
         spec = trace.spec
         self.d_opt = float(spec.d_opt)
@@ -146,37 +148,40 @@ class _Scene:
         ax.set_title(str(trace.meta.get("name", "simulation")), loc="left", fontsize=10)
         m = trace.n_robots
         self.colors = colors = camera_colors(m)
-        anim = {"animated": True}
-        self.trails = [ax.plot([], [], "-", color=colors[i], lw=1.0, alpha=0.55, **anim)[0]
-                       for i in range(m)]
+        # animated artists are left out of the background and drawn frame by frame
+        self.trails = [ax.plot([], [], "-", color=colors[i], lw=1.0, alpha=0.55,
+                               animated=True)[0] for i in range(m)]
         if self.fov is not None:
             self.views: Any = PolyCollection([], facecolors=[(*c[:3], 0.18) for c in colors],
                                              edgecolors=[(*c[:3], 0.6) for c in colors],
-                                             linewidths=0.6, **anim)
+                                             linewidths=0.6, animated=True)
         else:
-            self.views = LineCollection([], colors=colors, linewidths=1.4, **anim)
+            self.views = LineCollection([], colors=colors, linewidths=1.4, animated=True)
         ax.add_collection(self.views)
-        self.goal_lines = LineCollection([], linewidths=0.8, linestyles="--", **anim)
+        self.goal_lines = LineCollection([], linewidths=0.8, linestyles="--", animated=True)
         ax.add_collection(self.goal_lines)
-        self.goals = ax.scatter([], [], marker="x", s=36, linewidths=1.6, zorder=6, **anim)
-        self.links = LineCollection([], linewidths=1.0, linestyles=":", zorder=4, **anim)
+        self.goals = ax.scatter([], [], marker="x", s=36, linewidths=1.6, zorder=6,
+                                animated=True)
+        self.links = LineCollection([], linewidths=1.0, linestyles=":", zorder=4,
+                                    animated=True)
         ax.add_collection(self.links)
         self.targets = ax.scatter([], [], s=90, facecolors="white", edgecolors="0.2",
-                                  linewidths=1.2, zorder=5, **anim)
-        self.facing = LineCollection([], colors="0.2", linewidths=1.4, zorder=5, **anim)
+                                  linewidths=1.2, zorder=5, animated=True)
+        self.facing = LineCollection([], colors="0.2", linewidths=1.4, zorder=5,
+                                     animated=True)
         ax.add_collection(self.facing)
         self.cameras = ax.scatter([], [], marker="s", s=60, facecolors="white",
-                                  edgecolors=colors, linewidths=1.8, zorder=7, **anim)
+                                  edgecolors=colors, linewidths=1.8, zorder=7, animated=True)
         # camera numbers as marker paths in one collection: far cheaper per frame than texts
         self.numbers = PathCollection(
             [_glyph(str(i + 1)) for i in range(m)], sizes=[55.0], offsets=np.zeros((m, 2)),
             offset_transform=ax.transData + ScaledTranslation(8 / 72, 8 / 72,
                                                               fig.dpi_scale_trans),
-            facecolors=colors, edgecolors="none", zorder=8, **anim)
+            facecolors=colors, edgecolors="none", zorder=8, animated=True)
         self.numbers.set_transform(IdentityTransform())  # glyphs sized in points, as scatter
         ax.add_collection(self.numbers)
         self.clock = ax.text(1.0, 1.01, "", transform=ax.transAxes, ha="right", va="bottom",
-                             fontsize=9, family="monospace", **anim)
+                             fontsize=9, family="monospace", animated=True)
         view = (Patch(facecolor=(0.4, 0.4, 0.4, 0.2), edgecolor="0.4",
                       label=f"field of view ({np.degrees(self.fov):.0f} deg)")
                 if self.fov is not None else Line2D([], [], color="0.4", lw=1.4,
@@ -208,8 +213,11 @@ class _Scene:
         rb, tg = tr.robots[n], tr.targets[n]
         colors = np.asarray(self.colors)
         present = tr.present[n] & np.isfinite(tg[:, :2]).all(axis=1)
+        # trails through the frame samples only: as smooth as the animation, far fewer points
+        past = self.frames[: np.searchsorted(self.frames, n, side="right")]
+        trail = tr.robots[past]
         for i, line in enumerate(self.trails):
-            line.set_data(tr.robots[: n + 1, i, 0], tr.robots[: n + 1, i, 1])
+            line.set_data(trail[:, i, 0], trail[:, i, 1])
         if self.fov is not None:
             self.views.set_verts(list(_wedges(rb, self.fov, self.reach)))
         else:
@@ -349,7 +357,7 @@ def animate(
         raise ParameterError(f"fps and max_frames must be >= 1 and dpi >= 10, got fps={fps}, "
                          f"max_frames={max_frames}, dpi={dpi}")
     frames = frame_indices(trace, max_frames=max_frames, start=start, stop=stop)
-    scene = _Scene(trace, size=size, dpi=dpi)
+    scene = _Scene(trace, size=size, dpi=dpi, frames=frames)
     done = 0
 
     def tick() -> None:

@@ -82,7 +82,9 @@ def plot_single_camera_best(
         the threshold, drawn when there is a note; else None) and ``"legend"``.
     """
     import matplotlib.pyplot as plt
+    from matplotlib.font_manager import FontProperties
     from matplotlib.patches import Patch
+    from matplotlib.ticker import MaxNLocator
 
     if ax is None:
         _, ax = plt.subplots(figsize=(7.5, 3))
@@ -108,16 +110,17 @@ def plot_single_camera_best(
         handles.insert(0, viewed)
     nobody = count == 0
     skipped = ~np.isfinite(values) & ~nobody if raw is not None else np.zeros_like(nobody)
-    for mask, style, label in (
-        (nobody, {"color": "0.92", "lw": 0}, "nobody present"),
-        (skipped, {"facecolor": "none", "edgecolor": "0.6", "hatch": "///", "lw": 0},
+    styles: list[tuple[np.ndarray, dict[str, Any], str]] = [
+        (nobody, {"facecolor": "0.92", "edgecolor": "none", "hatch": None}, "nobody present"),
+        (skipped, {"facecolor": "none", "edgecolor": "0.6", "hatch": "///"},
          "not computed (too many objects)"),
-    ):
+    ]
+    for mask, style, label in styles:
         spans = _spans(mask, t)
         for a, b in spans:
-            ax.axvspan(a, b, zorder=0, **style)
+            ax.axvspan(a, b, zorder=0, lw=0, **style)
         if spans:
-            handles.append(Patch(label=label, **style))
+            handles.append(Patch(label=label, lw=0, **style))
     present = None
     if len(np.unique(count)) > 1:
         twin = ax.twinx()
@@ -126,18 +129,17 @@ def plot_single_camera_best(
         twin.set_ylim(0, max(1, int(count.max())) * 1.05)
         twin.set_ylabel("objects present", color="tab:purple")
         twin.tick_params(axis="y", colors="tab:purple")
-        twin.yaxis.get_major_locator().set_params(integer=True)
+        twin.yaxis.set_major_locator(MaxNLocator(integer=True))
         handles.append(present)
     ax.set_ylim(0.0, 1.05)
     ax.set_xlim(t[0], t[-1])
     ax.set_ylabel("evaluation")
     anchor = (1.12, 1.0) if present is not None else (1.02, 1.0)
     legend = ax.legend(handles=handles, loc="upper left", bbox_to_anchor=anchor, fontsize=8,
-                       borderaxespad=0.0, frameon=False)
+                       borderaxespad=0.0, frameon=False, alignment="left")
     if note is not None:
         legend.set_title("\n".join(textwrap.wrap(f"Note: {note}.", 34)),
-                         prop={"size": 7, "style": "italic"})
-        legend._legend_box.align = "left"
+                         prop=FontProperties(size=7, style="italic"))
     return {"ax": ax, "best": best, "threshold": line, "present": present, "note": note,
             "viewed": viewed, "legend": legend}
 

@@ -72,7 +72,9 @@ def plot_field(
     if placement is None:
         placement = optimal_position(tgt, spec)
     xs, ys, values = field_grid(tgt, spec, resolution=resolution)
-    image = ax.pcolormesh(xs, ys, values, shading="auto", cmap="viridis", vmin=0.0, vmax=1.0)
+    # rasterized: a PDF or SVG keeps axes and text as vectors but the 90,000 cells as one image
+    image = ax.pcolormesh(xs, ys, values, shading="auto", cmap="viridis", vmin=0.0, vmax=1.0,
+                          rasterized=True)
     ax.figure.colorbar(image, ax=ax, label="evaluation E")
     ax.contour(xs, ys, values, levels=[0.25, 0.5, 0.75], colors="white", linewidths=0.6)
     dots = ax.scatter(tgt[:, 0], tgt[:, 1], s=120, facecolors="none", edgecolors="red", lw=2)

@@ -44,7 +44,7 @@ def overlapping_pairs(boxes: np.ndarray) -> list[tuple[int, int]]:
 
     Examples
     --------
-    >>> overlapping_pairs(np.array([[0, 0, 2, 2], [1, 1, 3, 3], [2, 0, 4, 1]]))
+    >>> overlapping_pairs(np.array([[0, 0, 2, 2], [1, 1, 3, 3], [2, 0, 4, 1.5]]))
     [(0, 1), (1, 2)]
     """
     b = np.asarray(boxes, dtype=float).reshape(-1, 4)

@@ -249,6 +249,8 @@ def plan_from_observer(
     *,
     policy: str,
     hold: FloatArray | None = None,
+    sleep: bool = False,
+    carry: Any = None,
 ) -> TeamPlan:
     """A :class:`TeamPlan` from "robot observing each target" and "goal of each robot".
 
@@ -270,6 +272,10 @@ def plan_from_observer(
         Recorded as :attr:`Plan.policy`.
     hold : ndarray, shape (M, 2), optional
         Goals of robots that observe nothing (NaN: stop); default all stop.
+    sleep : bool, optional
+        :attr:`Plan.sleep_released`: released robots sleep; default False.
+    carry : object, optional
+        :attr:`Plan.carry`: the policy's memory for its next step.
 
     Examples
     --------
@@ -310,5 +316,5 @@ def plan_from_observer(
     return TeamPlan(
         groups=groups, goals=goals, scores=scores, unique=np.ones(n_groups, dtype=bool),
         assignment=assignment, n_robots=m, n_targets=k, exact=False, policy=policy,
-        hold=hold,
+        hold=hold, sleep_released=bool(sleep), carry=carry,
     )

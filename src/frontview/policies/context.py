@@ -55,6 +55,13 @@ class PolicyContext:
         Length of the run, s (> 0); how far ahead to predict.
     plan_dt : float
         The paper's ``dT``, s (> 0); default 0.5.
+    max_speeds : array_like, shape (M,), optional
+        The robots' top speeds, m/s (for policies that predict travel times).
+    capacities : array_like, shape (M,), optional
+        The robots' battery capacities, J (for policies that keep a reserve).
+    target_clearance : float
+        How far robots keep from every target, m (>= 0; personal space);
+        default 0.
 
     Examples
     --------
@@ -74,6 +81,9 @@ class PolicyContext:
     traffic: Any = None
     duration: float | None = None
     plan_dt: float = 0.5
+    max_speeds: Any = None
+    capacities: Any = None
+    target_clearance: float = 0.0
     _robots: FloatArray | None = field(init=False, repr=False, compare=False, default=None)
 
     def __post_init__(self) -> None:
@@ -84,6 +94,7 @@ class PolicyContext:
         for name, value, ok, want in (
             ("clearance", self.clearance, lambda v: v >= 0.0, ">= 0"),
             ("plan_dt", self.plan_dt, lambda v: v > 0.0, "> 0"),
+            ("target_clearance", self.target_clearance, lambda v: v >= 0.0, ">= 0"),
         ):
             if not _number(value) or not ok(value):
                 raise PlanningError(f"PolicyContext.{name} must be {want}, got {value!r}")

@@ -35,10 +35,16 @@ __all__ = ["NearestOptions", "NearestPolicy"]
 
 @dataclass(frozen=True, kw_only=True)
 class NearestOptions:
-    """Options of ``"nearest"``: the switching margins (see :class:`NearestPolicy`)."""
+    """Options of ``"nearest"``: the switching margins (see :class:`NearestPolicy`) and
+    ``sleep`` (released robots turn their camera off; default False)."""
 
     hysteresis: float = 0.2
     hysteresis_distance: float = 0.0
+    sleep: bool = False
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.sleep, bool):
+            raise PlanningError(f"NearestOptions.sleep must be true or false, got {self.sleep!r}")
 
 
 @register_policy
@@ -76,6 +82,7 @@ class NearestPolicy:
     spec: ViewSpec
     hysteresis: float = 0.2
     hysteresis_distance: float = 0.0
+    sleep: bool = False
     context: PolicyContext | None = field(default=None, repr=False, compare=False)
 
     @classmethod
@@ -89,7 +96,8 @@ class NearestPolicy:
         0.1
         """
         return cls(spec=context.spec, hysteresis=options.hysteresis,
-                   hysteresis_distance=options.hysteresis_distance, context=context)
+                   hysteresis_distance=options.hysteresis_distance, sleep=options.sleep,
+                   context=context)
 
     def __post_init__(self) -> None:
         if not isinstance(self.spec, ViewSpec):
@@ -140,4 +148,5 @@ class NearestPolicy:
         robot_goals = np.full((m, 2), np.nan)
         seen = observer >= 0
         robot_goals[observer[seen]] = goals[seen]
-        return plan_from_observer(observer, robot_goals, tgt, self.spec, policy="nearest")
+        return plan_from_observer(observer, robot_goals, tgt, self.spec, policy="nearest",
+                                  sleep=self.sleep)

@@ -22,10 +22,40 @@ energy_weight : float or None
     With ``assignment: energy`` only: metres per joule (>= 0; default 1).
 hysteresis : float
     Relative margin in [0, 1) a switch of robots must win by; default 0.2.
+hysteresis_distance : float
+    Absolute margin, m (>= 0), a challenger must also win by; default 0.
+group_hysteresis : float or None
+    Step 2 with memory: keep the previous partition while it is feasible
+    unless a fresh one saves a camera or beats its mean score by more than
+    this margin (in [0, 1)) for ``group_patience`` steps; default None (regroup
+    every step, the paper).
+group_patience : int
+    Default 3.
+predict : {"off", "all", "arrivals"}
+    Place each group for where it will be when its robot arrives: every
+    served group (``all``, for ``goal_motion: hold``) or only those whose
+    robot is new to them (``arrivals``, for ``goal_motion: extrapolate``);
+    default ``off``.
+lead_max : float
+    Longest prediction, s; default 2.
+reserve : float or None
+    Battery share per tier: each tier a robot has used above the freshest
+    costs ``reserve_distance`` metres in step 3 (greedy), so work rotates only
+    to a fresher robot that close and low robots are used last; default None.
+reserve_distance : float
+    Default 1 m.
+sleep : bool
+    Released robots turn their camera off (the battery's ``sleep_power``);
+    default False.
+
+``"paper:hysteresis_distance=0.3:group_hysteresis=0.2:group_patience=10:reserve=0.25:sleep=true"`` is the
+endurance setting measured in the benchmark suite (see ``frontview compare
+--suite``).
 """
 
 from __future__ import annotations
 
+import difflib
 import math
 from dataclasses import dataclass
 from typing import Any, ClassVar
@@ -33,6 +63,7 @@ from typing import Any, ClassVar
 from ..errors import PlanningError
 from ..scheduling import Planner
 from ..scheduling.assignment import ASSIGNMENT_RULES, make_assignment_rule
+from ..scheduling.memory import PREDICT_MODES
 from .context import PolicyContext
 from .registry import register_policy
 
@@ -55,9 +86,22 @@ class PaperOptions:
     assignment: str = "greedy"
     energy_weight: float | None = None
     hysteresis: float = 0.2
+    hysteresis_distance: float = 0.0
+    group_hysteresis: float | None = None
+    group_patience: int = 3
+    predict: str = "off"
+    lead_max: float = 2.0
+    reserve: float | None = None
+    reserve_distance: float = 1.0
+    sleep: bool = False
 
     def __post_init__(self) -> None:
-        ASSIGNMENT_RULES.lookup(self.assignment)
+        if not isinstance(self.assignment, str) or self.assignment not in ASSIGNMENT_RULES:
+            close = difflib.get_close_matches(str(self.assignment), ASSIGNMENT_RULES.names(), n=1)
+            hint = f"; did you mean {close[0]!r}?" if close else ""
+            raise PlanningError(
+                f"PaperOptions.assignment must be one of {', '.join(ASSIGNMENT_RULES.names())}, "
+                f"got {self.assignment!r}{hint}")
         w = self.energy_weight
         if w is not None:
             if self.assignment != "energy":
@@ -74,6 +118,7 @@ class PaperOptions:
             if (not isinstance(value, (int, float)) or isinstance(value, bool)
                     or not math.isfinite(value) or not ok(value)):
                 raise PlanningError(f"PaperOptions.{name} must be {want}, got {value!r}")
+        _check_memory(self)
 
 
 @register_policy
@@ -98,6 +143,42 @@ class PaperPolicy(Planner):
     def from_context(cls, context: PolicyContext, options: Any) -> PaperPolicy:
         """The planner for ``context``, placing in its world."""
         extra = {} if options.energy_weight is None else {"weight": float(options.energy_weight)}
+        if options.predict != "off" and context.max_speeds is None:
+            raise PlanningError("PaperOptions.predict needs the robots' top speeds "
+                                "(PolicyContext.max_speeds)")
+        if options.reserve is not None and context.capacities is None:
+            raise PlanningError("PaperOptions.reserve needs the robots' batteries "
+                                "(PolicyContext.capacities)")
         return cls(context.spec, threshold=options.threshold,
                    assignment=make_assignment_rule(options.assignment, **extra),
-                   hysteresis=options.hysteresis, placer=context.placer)
+                   hysteresis=options.hysteresis,
+                   hysteresis_distance=options.hysteresis_distance, placer=context.placer,
+                   group_hysteresis=options.group_hysteresis,
+                   group_patience=options.group_patience, predict=options.predict,
+                   lead_max=options.lead_max, robot_speed=context.max_speeds,
+                   plan_dt=context.plan_dt, reserve=options.reserve,
+                   reserve_distance=options.reserve_distance, capacity=context.capacities,
+                   sleep=options.sleep)
+
+
+def _check_memory(options: PaperOptions) -> None:
+    def number(v: Any) -> bool:
+        return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+    gh, r = options.group_hysteresis, options.reserve
+    if gh is not None and not (number(gh) and 0.0 <= gh < 1.0):
+        raise PlanningError(f"PaperOptions.group_hysteresis must be in [0, 1) or null, got {gh!r}")
+    gp = options.group_patience
+    if not isinstance(gp, int) or isinstance(gp, bool) or gp < 1:
+        raise PlanningError(f"PaperOptions.group_patience must be an int >= 1, got {gp!r}")
+    if r is not None and not (number(r) and 0.0 < r <= 1.0):
+        raise PlanningError(f"PaperOptions.reserve must be in (0, 1] or null, got {r!r}")
+    for name in ("lead_max", "reserve_distance", "hysteresis_distance"):
+        v = getattr(options, name)
+        if not number(v) or v < 0:
+            raise PlanningError(f"PaperOptions.{name} must be >= 0, got {v!r}")
+    if options.predict not in PREDICT_MODES:
+        raise PlanningError(f"PaperOptions.predict must be one of {', '.join(PREDICT_MODES)}, "
+                            f"got {options.predict!r}")
+    if not isinstance(options.sleep, bool):
+        raise PlanningError(f"PaperOptions.sleep must be true or false, got {options.sleep!r}")

@@ -46,7 +46,7 @@ def policy_names() -> tuple[str, ...]:
     return POLICIES.names()
 
 
-def option_names(cls: type) -> tuple[str, ...]:
+def option_names(cls: Any) -> tuple[str, ...]:
     """The option names of policy class ``cls``, in declaration order."""
     return tuple(f.name for f in fields(cls.Options))
 

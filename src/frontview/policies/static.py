@@ -26,10 +26,22 @@ offline. This baseline plans such a layout and never moves it:
 With ``layout: initial`` the stations are the robots' start positions (the
 cameras never move at all: each goal is the robot's current position).
 
+With ``layout: warmup`` (the default) the layout is planned from what the
+policy itself saw, never from the scenario's motion models: for the first
+``warmup`` seconds the cameras stay where they stand and pan (as ``initial``)
+while the policy collects the target estimates it is given; then step 1 runs
+on those poses and the robots drive to their stations and hold them. The
+run is scored throughout, warm-up included. ``optimized`` plans from the
+scenario's own motion models (an oracle: for deterministic paths it is the
+run's own future) and is kept for comparison.
+
 Options
 -------
-layout : {"optimized", "initial"}
-    Default ``"optimized"``.
+layout : {"warmup", "optimized", "initial"}
+    Default ``"warmup"``.
+warmup : float
+    With ``layout: warmup``: seconds of observation before the layout (> 0,
+    default 20).
 draws : int
     Independent draws of the target motion for the prediction (>= 1, default 4).
 max_points : int
@@ -67,7 +79,7 @@ __all__ = [
     "static_layout",
 ]
 
-LAYOUTS = ("optimized", "initial")
+LAYOUTS = ("warmup", "optimized", "initial")
 """Where the static cameras stand (see the module docstring)."""
 
 _LAYOUT_STREAM = 0x57A71C  # keeps layout draws apart from any run seed's streams
@@ -271,6 +283,9 @@ class StaticPolicy:
     spec: ViewSpec
     positions: Any = None
     context: PolicyContext | None = field(default=None, repr=False, compare=False)
+    warmup_steps: int | None = None
+    max_points: int = 1500
+    layout_seed: int = 0
 
     @classmethod
     def from_context(cls, context: PolicyContext, options: Any) -> StaticPolicy:
@@ -297,6 +312,10 @@ class StaticPolicy:
         """
         if options.layout == "initial":
             return cls(spec=context.spec, context=context)
+        if options.layout == "warmup":
+            steps = max(1, round(float(options.warmup) / context.plan_dt))
+            return cls(spec=context.spec, context=context, warmup_steps=steps,
+                       max_points=options.max_points, layout_seed=options.layout_seed)
         starts = context.start_poses[:, :2]
         if not (context.targets or context.traffic is not None) or context.duration is None:
             raise PlanningError("the static layout needs PolicyContext.targets (or traffic) "
@@ -340,7 +359,12 @@ class StaticPolicy:
         pos, tgt, avail, _, _ = policy_inputs(robots, targets, available, energy_used,
                                               previous)
         m = pos.shape[0]
-        if self.positions is None:
+        carry: dict[str, Any] | None = None
+        if self.warmup_steps is not None:
+            carry = self._warm(pos, tgt, previous)
+        if carry is not None and carry["stations"] is not None:
+            stations = np.array(carry["stations"])
+        elif self.positions is None:
             stations = pos
         elif self.positions.shape[0] != m:
             raise PlanningError(
@@ -357,7 +381,30 @@ class StaticPolicy:
         observer = np.where(avail.any(), observer, -1).astype(np.int64)
         hold = np.where(avail[:, None], stations, np.nan)
         return plan_from_observer(observer, stations, tgt, self.spec, policy="static",
-                                  hold=hold)
+                                  hold=hold, carry=carry)
+
+    def _warm(self, pos: FloatArray, tgt: FloatArray, previous: Plan | None) -> dict[str, Any]:
+        """The warm-up memory: poses seen so far, steps, and the stations once planned."""
+        old = previous.carry if previous is not None and isinstance(previous.carry, dict) \
+            else None
+        if old is None:  # a new run: start observing
+            old = {"seen": [], "steps": 0, "stations": None}
+        if old["stations"] is not None:
+            return old
+        seen = [*old["seen"], np.array(tgt, copy=True)]
+        steps = old["steps"] + 1
+        stations = None
+        if steps > int(self.warmup_steps or 0):
+            poses = np.concatenate(seen) if seen else np.zeros((0, 3))
+            if poses.shape[0]:
+                layout = static_layout(poses, pos.shape[0], self.spec,
+                                       max_points=self.max_points, seed=self.layout_seed,
+                                       context=self.context)
+                stations = assign_stations(pos[:, :2], layout.positions)
+            else:
+                stations = np.array(pos[:, :2])
+            seen = []
+        return {"seen": seen, "steps": steps, "stations": stations}
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -372,7 +419,8 @@ class StaticOptions:
     frontview.errors.PlanningError: StaticOptions.layout must be one of (...), got 'grid'
     """
 
-    layout: str = "optimized"
+    layout: str = "warmup"
+    warmup: float = 20.0
     draws: int = 4
     max_points: int = 1500
     layout_seed: int = 0
@@ -386,6 +434,10 @@ class StaticOptions:
             value = getattr(self, name)
             if not isinstance(value, int) or isinstance(value, bool) or value < low:
                 raise PlanningError(f"StaticOptions.{name} must be an int >= {low}, got {value!r}")
+        w = self.warmup
+        if (not isinstance(w, (int, float)) or isinstance(w, bool) or not np.isfinite(w)
+                or w <= 0):
+            raise PlanningError(f"StaticOptions.warmup must be > 0, got {w!r}")
 
 
 StaticPolicy.Options = StaticOptions

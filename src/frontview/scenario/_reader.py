@@ -396,6 +396,8 @@ def _reword(
     sub = ctx.key(key)
     if match["index"]:
         sub = Context(sub.file, sub.path + match["index"])
+    _, sep, suggestion = match["found"].partition("; did you mean ")
+    hint = f"; did you mean {suggestion}" if sep else ""
     if key in data and not match["index"]:
-        return sub.error(match["expected"], data[key])
+        return sub.error(match["expected"], data[key], hint=hint)
     return sub.fail(f"expected {match['expected']}, found {match['found']}")

@@ -36,7 +36,7 @@ from typing import Any
 import numpy as np
 
 from ..config import DEFAULT_RADIUS, IDLE_POLICIES, IdlePolicy
-from ..errors import ScenarioError
+from ..errors import FrontviewError, ScenarioError
 from ..targets.visitors import ArrivalProcess, Traffic, Visitor
 from ..world.navigation import NavigationParams
 from ..world.region import Region
@@ -57,6 +57,8 @@ def _region(data: Any, ctx: r.Context) -> Region:
         return Region.from_mapping(data, where=ctx.path)
     except ScenarioError as exc:
         raise ScenarioError(f"{ctx.file}: {exc}") from None
+    except FrontviewError as exc:  # geometry checks below the reader (extent, degenerate)
+        raise ctx.fail(str(exc)) from None
 
 
 def _navigation(data: Any, ctx: r.Context, dt: float) -> NavigationParams:

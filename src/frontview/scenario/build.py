@@ -16,11 +16,12 @@ import numpy as np
 from ..config import DEFAULT_RADIUS
 from ..errors import ScenarioError
 from ..metrics.reference import with_reference
-from ..perception import make_localizer, make_target_estimator
+from ..perception import make_localizer, make_target_estimator, make_tracker
 from ..policies import Policy, PolicyContext
 from ..rng import Seed
-from ..sim.perception_hooks import WithFixedObservers
+from ..sensors import make_sensor
 from ..sim.simulation import Simulation
+from ..sim.tracking_mode import TrackScoring
 from ..sim.trace import Trace
 from .schema import PerceptionSpec, Scenario
 
@@ -53,6 +54,8 @@ def policy_context(scenario: Scenario) -> PolicyContext:
         traffic=scenario.traffic,
         duration=scenario.sim.duration,
         plan_dt=scenario.sim.plan_dt,
+        max_speeds=np.array([rb.limits.max_speed for rb in scenario.robots]),
+        capacities=np.array([rb.battery.capacity for rb in scenario.robots]),
     )
 
 
@@ -72,18 +75,47 @@ def build_policy(scenario: Scenario) -> Policy:
 
 
 def _estimator(perception: PerceptionSpec | None) -> Any:
-    """A fresh target estimator (a new one per simulation: it keeps tracks)."""
-    if perception is None or perception.targets == "perfect":
+    """A fresh target estimator (a new one per simulation: it keeps tracks).
+
+    ``perfect`` knowledge, or the registered tracker with its options.
+    """
+    if perception is None or perception.tracker.kind == "perfect":
         return make_target_estimator("perfect")
-    est = make_target_estimator("kalman", sensor=perception.sensor, tracker=perception.tracker)
-    return WithFixedObservers(est, perception.observers) if perception.observers else est
+    return make_tracker(perception.tracker.kind, **perception.tracker.options)
+
+
+def _target_sensor(perception: PerceptionSpec | None) -> Any:
+    """The tracker's target sensor (None with perfect knowledge)."""
+    if perception is None or perception.sensor is None:
+        return None
+    return make_sensor(perception.sensor.kind, **perception.sensor.options)
 
 
 def _localizer(perception: PerceptionSpec | None) -> Any:
     """A fresh robot localizer."""
-    if perception is None or perception.localization == "perfect":
+    if perception is None or perception.localizer.kind == "perfect":
         return make_localizer("perfect")
-    return make_localizer("beacon", beacons=perception.beacons, params=perception.localizer)
+    beacons = perception.beacons or ((0.0, 0.0),)
+    return make_localizer(perception.localizer.kind, beacons=beacons,
+                          params=perception.localizer_params())
+
+
+def _pose_sensor(perception: PerceptionSpec | None) -> Any:
+    """The localizer's sensor (None: the localizer's own default, or perfect)."""
+    if perception is None or perception.pose_sensor is None:
+        return None
+    return make_sensor(perception.pose_sensor.kind, **perception.pose_sensor.options)
+
+
+def _perception_stages(perception: PerceptionSpec | None) -> dict[str, Any]:
+    """The perception keyword arguments of :class:`Simulation`, each stage checked to fit."""
+    stages = {
+        "estimator": _estimator(perception), "localizer": _localizer(perception),
+        "sensor": _target_sensor(perception), "pose_sensor": _pose_sensor(perception),
+    }
+    if perception is not None:
+        stages["scoring"] = TrackScoring(c=perception.scoring[0], p=perception.scoring[1])
+    return stages
 
 
 def build_simulation(scenario: Scenario, *, policy: Any = None) -> Simulation:
@@ -91,6 +123,11 @@ def build_simulation(scenario: Scenario, *, policy: Any = None) -> Simulation:
     robots = scenario.robots
     perception = scenario.perception
     extra_meta = {} if perception is None else {"perception": perception.to_dict()}
+    try:
+        stages = _perception_stages(perception)
+    except ValueError as exc:
+        file = scenario.source.removeprefix("builtin:")
+        raise ScenarioError(f"{file}: perception: {exc}") from None
     return Simulation(
         spec=scenario.view,
         policy=build_policy(scenario) if policy is None else policy,
@@ -115,8 +152,7 @@ def build_simulation(scenario: Scenario, *, policy: Any = None) -> Simulation:
         navigation=scenario.navigation,
         traffic=scenario.traffic,
         idle=scenario.idle,
-        estimator=_estimator(perception),
-        localizer=_localizer(perception),
+        **stages,
     )
 
 

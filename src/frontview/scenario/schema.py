@@ -56,21 +56,18 @@ exits, with targets that come and go (``world``, ``navigation``, ``traffic``,
 omitted when ``traffic`` brings them. Without ``world`` the team works in the
 open plane, as before.
 
-Perception (optional; default perfect knowledge, the paper's assumption)::
+Perception (optional; default perfect knowledge, the paper's assumption):
+``perception: estimated`` turns on camera detections, the ``gnn`` multi-target
+tracker and beacon localization with their defaults; a mapping chooses each
+stage by its registered name with options (see
+:mod:`frontview.scenario._perception`)::
 
     perception:
-      targets: kalman            # perfect | kalman (frontview.perception.TargetEstimator)
-      sensor: {position_sigma: 0.03, fov_deg: 120}   # TargetSensor fields
-      tracker: {lead_time: 0.0}  # TrackerParams fields
-      observers:                 # fixed observers besides the team's cameras
-        - {position: [0, -1], heading_deg: 90}
-      localization: beacon       # perfect | beacon (frontview.perception.RobotLocalizer)
-      beacons: [[0, 0], [4, 0], [0, 4]]              # required with beacon
-      ranging: {temperature: 20} # RangingModel fields
-      odometry: {slip_sigma: 0.02}                   # OdometryModel fields
-      faults: {multipath_prob: 0.2}                  # FaultGenerator fields
-      detector: {alpha: 0.01}    # FaultDetector fields, or null: plain eq. (6)
-      localizer: {initial_sigma: 0.01}               # the other LocalizerParams fields
+      preset: estimated
+      sensor: {kind: camera, fov_deg: 90, period: 0.05}
+      tracker: {kind: gnn, confirm_hits: 3, delete_after: 1.5}
+      pose_sensor: {kind: beacon, beacons: [[0, 0], [4, 0], [0, 4]]}
+      localizer: {kind: beacon, detector: {alpha: 0.01}}
 
 Unknown keys are errors (with a "did you mean"), and so is a key given twice.
 """
@@ -82,22 +79,15 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from .._validate import MAX_COORDINATE
 from ..bodies import BODIES, PanCamera
 from ..config import IdlePolicy, SimConfig
 from ..controllers.base import Controller
 from ..controllers.registry import CONTROLLERS
 from ..dynamics.battery import Battery
 from ..dynamics.unicycle import UnicycleLimits
+from ..errors import FrontviewError, ScenarioError
 from ..evaluation import ViewSpec
-from ..perception import (
-    FaultDetector,
-    FaultGenerator,
-    LocalizerParams,
-    OdometryModel,
-    RangingModel,
-    TargetSensor,
-    TrackerParams,
-)
 from ..policies.paper import PaperOptions
 from ..policies.registry import POLICIES, PolicyChoice
 from ..targets.base import MotionModel
@@ -106,6 +96,7 @@ from ..targets.visitors import Traffic
 from ..world.navigation import NavigationParams
 from ..world.region import Region
 from . import _reader as r
+from ._perception import PerceptionSpec, parse_perception
 from ._world import WORLD_KEYS, parse_world_sections
 
 __all__ = ["PerceptionSpec", "RobotSpec", "Scenario", "parse_scenario"]
@@ -284,6 +275,9 @@ def _robots(data: Mapping[str, Any], ctx: r.Context) -> tuple[RobotSpec, ...]:
         if "position" not in item:
             raise rc.key("position").fail("missing required key (expected a point [x, y])")
         position = r.convert(item["position"], "point", False, rc.key("position"), degrees=False)
+        if not all(math.isfinite(c) and abs(c) <= MAX_COORDINATE for c in position):
+            raise rc.key("position").error(
+                f"a point with finite coordinates within +-{MAX_COORDINATE:g} m", item["position"])
         heading = r.convert(item.get("heading_deg", 0.0), "number", False, rc.key("heading_deg"),
                             degrees=True)
         pan = r.convert(item.get("pan_deg"), "number", True, rc.key("pan_deg"), degrees=True)
@@ -300,124 +294,6 @@ def _robots(data: Mapping[str, Any], ctx: r.Context) -> tuple[RobotSpec, ...]:
             body=own["body"],
         ))
     return tuple(robots)
-
-
-PERCEPTION_KEYS = (
-    "targets", "sensor", "tracker", "observers", "localization", "beacons", "ranging",
-    "odometry", "faults", "detector", "localizer",
-)
-_TARGET_ONLY = ("sensor", "tracker", "observers")
-_BEACON_ONLY = ("beacons", "ranging", "odometry", "faults", "detector", "localizer")
-
-
-@dataclass(frozen=True, kw_only=True)
-class PerceptionSpec:
-    """The ``perception`` section: how the team estimates targets and its own poses.
-
-    Parameters
-    ----------
-    targets : {"perfect", "kalman"}
-    sensor : TargetSensor
-    tracker : TrackerParams
-    observers : tuple of (x, y, heading)
-        Fixed observers besides the team's cameras (heading in radians).
-    localization : {"perfect", "beacon"}
-    beacons : tuple of (x, y)
-    localizer : LocalizerParams
-    """
-
-    targets: str = "perfect"
-    sensor: TargetSensor = field(default_factory=TargetSensor)
-    tracker: TrackerParams = field(default_factory=TrackerParams)
-    observers: tuple[tuple[float, float, float], ...] = ()
-    localization: str = "perfect"
-    beacons: tuple[tuple[float, float], ...] = ()
-    localizer: LocalizerParams = field(default_factory=LocalizerParams)
-
-    def to_dict(self) -> dict[str, Any]:
-        """A JSON-able summary for trace metadata."""
-        return {"targets": self.targets, "localization": self.localization,
-                "observers": len(self.observers), "beacons": [list(b) for b in self.beacons]}
-
-
-def _observer_pose(item: Any, ctx: r.Context) -> tuple[float, float, float]:
-    item = r.mapping(item, ctx)
-    r.reject_unknown(item, ("position", "heading_deg"), ctx)
-    if "position" not in item:
-        raise ctx.key("position").fail("missing required key (expected a point [x, y])")
-    x, y = r.convert(item["position"], "point", False, ctx.key("position"), degrees=False)
-    heading = r.convert(item.get("heading_deg", 0.0), "number", False, ctx.key("heading_deg"),
-                        degrees=True)
-    if not math.isfinite(heading) or not (math.isfinite(x) and math.isfinite(y)):
-        raise ctx.error("a finite pose", item)
-    return (x, y, heading)
-
-
-def _perception(data: Any, ctx: r.Context, *, traffic: bool) -> PerceptionSpec | None:
-    if data is None:
-        return None
-    data = r.mapping(data, ctx)
-    r.reject_unknown(data, PERCEPTION_KEYS, ctx)
-    targets = r.choice(data.get("targets", "perfect"), ("perfect", "kalman"), ctx.key("targets"))
-    if targets == "kalman" and traffic:  # its tracks are born once, for a fixed set
-        raise ctx.key("targets").fail("kalman tracks a fixed set of targets: not with traffic")
-    localization = r.choice(data.get("localization", "perfect"), ("perfect", "beacon"),
-                            ctx.key("localization"))
-    for keys, owner, need, have in ((_TARGET_ONLY, "targets", "kalman", targets),
-                                    (_BEACON_ONLY, "localization", "beacon", localization)):
-        stray = [key for key in keys if key in data and have != need]
-        if stray:
-            raise ctx.key(stray[0]).fail(f"only used with {owner}: {need}")
-    values: dict[str, Any] = {"targets": targets, "localization": localization}
-    if "sensor" in data:
-        values["sensor"] = r.read_dataclass(TargetSensor, data["sensor"], ctx.key("sensor"),
-                                            angles=("fov",))
-    if "tracker" in data:
-        values["tracker"] = r.read_dataclass(TrackerParams, data["tracker"], ctx.key("tracker"))
-    if "observers" in data:
-        oc = ctx.key("observers")
-        values["observers"] = tuple(
-            _observer_pose(item, oc.item(i))
-            for i, item in enumerate(r.sequence(data["observers"], oc))
-        )
-    if localization == "beacon":
-        if "beacons" not in data:
-            raise ctx.key("beacons").fail("missing required key (expected a list of points)")
-        beacons = r.convert(data["beacons"], "points", False, ctx.key("beacons"), degrees=False)
-        if not beacons:
-            raise ctx.key("beacons").error("at least one beacon [x, y]", data["beacons"])
-        values["beacons"] = beacons
-        values["localizer"] = _localizer_params(data, ctx)
-    return PerceptionSpec(**values)
-
-
-def _localizer_params(data: Mapping[str, Any], ctx: r.Context) -> LocalizerParams:
-    parts: dict[str, Any] = {}
-    for key, cls in (("ranging", RangingModel), ("odometry", OdometryModel),
-                     ("faults", FaultGenerator)):
-        if key in data:
-            parts[key] = r.read_dataclass(cls, data[key], ctx.key(key))
-    if "detector" in data:
-        dc = ctx.key("detector")
-        if data["detector"] is None:
-            parts["detector"] = None
-        else:
-            raw = r.mapping(data["detector"], dc)
-            det = r.read_fields(FaultDetector, raw, dc, exclude=("start",), extra=("start",))
-            if "start" in raw:
-                det["start"] = r.choice(raw["start"], _STARTS, dc.key("start"))
-            parts["detector"] = r.construct(FaultDetector, det, raw, dc)
-    lc = ctx.key("localizer")
-    raw = r.mapping(data.get("localizer") or {}, lc)
-    own = r.read_fields(LocalizerParams, raw, lc, exclude=(*_LOCALIZER_PARTS, "start"),
-                        extra=("start",))
-    if "start" in raw:
-        own["start"] = r.choice(raw["start"], _STARTS, lc.key("start"))
-    return r.construct(LocalizerParams, {**parts, **own}, raw, lc)
-
-
-_STARTS = ("multistart", "dead-reckoning")
-_LOCALIZER_PARTS = ("ranging", "odometry", "faults", "detector")
 
 
 def parse_scenario(data: Any, *, file: str, source: str | None = None,
@@ -440,6 +316,15 @@ def parse_scenario(data: Any, *, file: str, source: str | None = None,
     ScenarioError
         Naming the file, the key path, what was expected and what was found.
     """
+    try:
+        return _parse(data, file=file, source=source, default_name=default_name)
+    except ScenarioError:
+        raise
+    except FrontviewError as exc:  # a check below the reader: still name the file
+        raise ScenarioError(f"{file}: {' '.join(str(exc).split())}") from None
+
+
+def _parse(data: Any, *, file: str, source: str | None, default_name: str) -> Scenario:
     ctx = r.Context(file)
     data = r.mapping(data, ctx)
     if "planner" in data:  # the section of earlier versions: one planning concept now
@@ -474,6 +359,7 @@ def parse_scenario(data: Any, *, file: str, source: str | None = None,
         name=name, description=description.strip(), source=source or file, seed=seed,
         sim=sim, view=view, policy=_policy(data.get("policy"), ctx.key("policy")),
         controller=controller, robots=robots, targets=targets, **world,
-        perception=_perception(data.get("perception"), ctx.key("perception"),
-                               traffic=world["traffic"] is not None),
+        perception=parse_perception(data.get("perception"), ctx.key("perception"),
+                                    robots=robots, targets=targets, world=world["world"],
+                                    view=view, sim=sim),
     )

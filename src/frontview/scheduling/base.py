@@ -57,6 +57,13 @@ class Plan:
         targets that could share cameras was solved by exact search).
     policy : str
         Name of the assignment policy that produced ``assignment``.
+    sleep_released : bool
+        True when the policy turns released robots off (camera off, the
+        battery's ``sleep_power`` instead of its ``idle_power``); default False.
+    carry : object
+        What the policy remembers for its next step (its own business: the
+        planner keeps the targets it saw and its grouping streak here); not
+        compared, not serialised. Default None.
     released : tuple of int
         Derived: robots with no task, ascending (unavailable robots included).
     unobserved : tuple of int
@@ -85,6 +92,8 @@ class Plan:
     n_targets: int
     exact: bool = True
     policy: str = ""
+    sleep_released: bool = False
+    carry: Any = field(default=None, compare=False)
     released: tuple[int, ...] = field(init=False)
     unobserved: tuple[int, ...] = field(init=False)
 

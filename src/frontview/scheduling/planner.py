@@ -20,6 +20,7 @@ groups, their goals, scores and uniqueness all follow the constrained search.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import KW_ONLY, dataclass, field
@@ -40,6 +41,8 @@ from ._oracle import BoolArray, IntArray, Oracle, PairTable
 from .assignment import AssignmentRule, assign_nearby, make_assignment_rule
 from .base import Plan
 from .grouping import Grouping, as_targets, group_targets, validate_grouping_options
+from .memory import TieredRule, _tiers, check_memory_options, predicted_goals
+from .stable import keep_groups
 
 __all__ = ["PRIORITY", "Placer", "Planner", "incumbents"]
 
@@ -178,6 +181,44 @@ class Planner:
         wall, that see every target of their group; groups whose constrained
         optimum is below ``threshold`` or not unique are split, as the paper's
         step 2 prescribes. Default None: the open plane.
+    group_hysteresis : float or None, optional
+        Step 2 with memory (:func:`~frontview.scheduling.stable.keep_groups`):
+        the previous partition is kept while feasible unless a fresh one saves
+        a camera, or beats its mean score by more than this margin, for
+        ``group_patience`` consecutive steps. Default None: regroup from
+        scratch every step (the paper).
+    group_patience : int, optional
+        Consecutive winning steps before a fresh partition is adopted (>= 1,
+        default 3).
+    predict : {"off", "all", "arrivals"}, optional
+        Place each served group for where it will be when its robot arrives
+        (:func:`~frontview.scheduling.memory.predicted_goals`): the targets'
+        velocity estimated from the previous step's estimates (over
+        ``plan_dt``), the travel time the robot's distance over its
+        ``robot_speed``, at most ``lead_max``. ``"all"``: every served group
+        (for goals held still between steps); ``"arrivals"``: only groups whose
+        robot is new to them (for goals that move with their targets).
+        Default ``"off"`` (goals for the current poses).
+    lead_max : float, optional
+        Longest prediction, s (>= 0, default 2).
+    robot_speed : float or array_like (M,), optional
+        Top speed of the robots, m/s (> 0); needed by ``predict``.
+    plan_dt : float, optional
+        Time between two calls, s (> 0, default 0.5): the velocity estimate's step.
+    reserve : float or None, optional
+        Battery share per *tier* (in (0, 1]): a robot is charged
+        ``reserve_distance`` metres for every tier of its battery it has used
+        more than the freshest free robot, so work passes to a fresher robot
+        only when one is that close, and low robots are kept in reserve.
+        Needs ``capacity``; replaces the ``assignment`` rule's cost by this
+        tiered charge, matched greedily. Default None (off).
+    reserve_distance : float, optional
+        Metres per tier (>= 0, default 1).
+    capacity : float or array_like (M,), optional
+        Battery capacities, J (> 0).
+    sleep : bool, optional
+        Released robots turn their camera off (the battery's ``sleep_power``;
+        :attr:`Plan.sleep_released`). Default False.
 
     Attributes
     ----------
@@ -209,6 +250,16 @@ class Planner:
     exact_limit: int = 8
     unique_rtol: float = UNIQUE_RTOL
     placer: Placer | None = None
+    group_hysteresis: float | None = None
+    group_patience: int = 3
+    predict: str = "off"
+    lead_max: float = 2.0
+    robot_speed: Any = None
+    plan_dt: float = 0.5
+    reserve: float | None = None
+    reserve_distance: float = 1.0
+    capacity: Any = None
+    sleep: bool = False
     policy: AssignmentRule = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -228,6 +279,7 @@ class Planner:
                 or not ok(value)
             ):
                 raise PlanningError(f"Planner.{name} must be {want}, got {value!r}")
+        check_memory_options(self)
         if self.placer is not None and not callable(self.placer):
             raise PlanningError(
                 f"Planner.placer must be a placement function or None, got {self.placer!r}"
@@ -296,6 +348,16 @@ class Planner:
             )
         else:
             grouping = _group_with_placer(self, tgt)
+        carry = previous.carry if previous is not None and isinstance(previous.carry, dict) \
+            else {}
+        streak = 0
+        if self.group_hysteresis is not None:
+            grouping, streak = keep_groups(
+                grouping, previous, tgt, streak=int(carry.get("streak", 0)),
+                threshold=float(self.threshold), margin=float(self.group_hysteresis),
+                patience=int(self.group_patience), place=self._place, regroup=self._regroup,
+                merge=lambda held: self._merge(tgt, held),
+            )
         n_groups = len(grouping)
         assignment = np.full(n_groups, -1, dtype=np.int64)
         free = np.flatnonzero(avail)
@@ -311,15 +373,28 @@ class Planner:
             row_of[free] = np.arange(free.size)
             held = held[served]
             inc_rows = np.where(held >= 0, row_of[np.maximum(held, 0)], -1)
+            rule, charged = self.policy, energy[free]
+            if self.reserve is not None:
+                rule = TieredRule(weight=float(self.reserve_distance))
+                charged = _tiers(energy, self.capacity, m, float(self.reserve))[free]
             rows = assign_nearby(
-                self.policy, pos[free, :2], grouping.goals[served], energy[free], inc_rows,
+                rule, pos[free, :2], grouping.goals[served], charged, inc_rows,
                 hysteresis=float(self.hysteresis),
                 hysteresis_distance=float(self.hysteresis_distance),
             )
             assignment[served] = free[rows]
+        goals = grouping.goals
+        if self.predict != "off":
+            # "arrivals": a robot that keeps its group is tracking it (a simulator that
+            # moves goals with their targets feeds that forward); only newcomers lead
+            arriving = assignment >= 0
+            if previous is not None and self.predict == "arrivals":
+                arriving &= assignment != incumbents(grouping.groups, previous, m)
+            goals = predicted_goals(self, grouping, np.where(arriving, assignment, -1), pos, tgt,
+                                    carry.get("targets"))
         return Plan(
             groups=grouping.groups,
-            goals=grouping.goals,
+            goals=goals,
             scores=grouping.scores,
             unique=grouping.unique,
             assignment=assignment,
@@ -327,7 +402,50 @@ class Planner:
             n_targets=tgt.shape[0],
             exact=grouping.exact,
             policy=self.policy.name,
+            sleep_released=bool(self.sleep),
+            carry={"streak": streak, "targets": tgt},
         )
+
+    def _place(self, groups: FloatArray) -> PlacementBatch:
+        """Eq. (4) for ``(B, n, 3)`` groups through the placer (the open plane's by default)."""
+        if self.placer is None:
+            return optimal_positions(groups, self.spec, unique_rtol=self.unique_rtol)
+        return self.placer(groups, self.spec, unique_rtol=self.unique_rtol)
+
+    def _merge(self, tgt: FloatArray, held: Grouping) -> Grouping:
+        """``held`` with its groups merged greedily while feasible (:func:`merge_groups`)."""
+        k = tgt.shape[0]
+        # a merge must clear the threshold by the margin, so it does not break at once
+        thr = min(1.0, float(self.threshold) + float(self.group_hysteresis or 0.0))
+        rtol = float(self.unique_rtol)
+        oracle = (Oracle(tgt, self.spec, thr, rtol) if self.placer is None
+                  else _PlacerOracle(tgt, self.spec, thr, rtol, placer=self.placer))
+        pairs = PairTable.build(oracle)
+        labels = np.empty(k, dtype=np.int64)
+        for gid, grp in enumerate(held.groups):
+            labels[list(grp)] = gid
+        labels, goals, scores, unique = merge_groups(
+            labels, np.asarray(held.goals), np.asarray(held.scores),
+            np.asarray(held.unique), oracle, pairs)
+        ids = np.unique(labels)
+        if ids.size == len(held):
+            return held
+        order = np.lexsort((np.arange(k), labels))
+        ends = np.cumsum(np.bincount(labels)[ids]).tolist()
+        flat = order.tolist()
+        groups = tuple(tuple(flat[a:b]) for a, b in zip([0, *ends[:-1]], ends, strict=True))
+        first = np.argsort([grp[0] for grp in groups], kind="stable")
+        return dataclasses.replace(
+            held, groups=tuple(groups[i] for i in first), goals=goals[ids][first],
+            scores=scores[ids][first], unique=unique[ids][first])
+
+    def _regroup(self, targets: FloatArray) -> Grouping:
+        """Step 2 from scratch on ``targets`` (K', 3)."""
+        if self.placer is None:
+            return group_targets(targets, self.spec, threshold=self.threshold,
+                                 method=self.grouping, exact_limit=self.exact_limit,
+                                 unique_rtol=self.unique_rtol)
+        return _group_with_placer(self, targets)
 
 
 @dataclass

@@ -12,6 +12,12 @@ needs, so the simulator's loop stays short:
   with the pan as the sensor direction: the pan servo's angle relative to the
   body is known exactly, so the believed camera direction is the believed
   heading plus that relative angle;
+* :func:`pan_in_belief` turns the pan cameras towards their aim points as
+  the robots believe they stand and look: the servo knows its angle relative
+  to the body exactly, so the believed pan is the believed heading plus that
+  angle, and the turn it commands moves the true pan by the same amount;
+* :func:`pose_covariance` reads the localizer's pose covariance (zeros if it
+  has none), which the tracker adds to each robot's detections;
 * :func:`feed_observers` hands those poses to an estimator that has an
   ``observe_from`` hook (:class:`frontview.perception.TargetEstimator`); robots
   with an empty battery see nothing.
@@ -27,7 +33,7 @@ from .._validate import FloatArray
 
 __all__ = [
     "Localizer", "WithFixedObservers", "believed_state", "camera_poses", "feed_observers",
-    "reset_state",
+    "pan_in_belief", "pose_covariance", "reset_state",
 ]
 
 
@@ -107,6 +113,51 @@ def feed_observers(
         visible &= np.asarray(line_of_sight(state[:, None, :2], targets[None, :, :2], world),
                               dtype=bool)
     hook(true, believed=bel, visible=visible)
+
+
+def pan_in_belief(pan: FloatArray, state: FloatArray, believed: FloatArray, aims: FloatArray,
+                  max_pan_rate: Any, dt: float) -> FloatArray:
+    """New true pan angles after turning towards ``aims`` from the believed poses.
+
+    Parameters
+    ----------
+    pan : ndarray, shape (M,)
+        True pan angles (world frame).
+    state : ndarray, shape (M, >=3)
+        True body states: only ``pan - heading``, the servo's own angle, is used.
+    believed : ndarray, shape (M, 3)
+        Believed ``(x, y, heading)``.
+    aims : ndarray, shape (M, 2)
+        Believed aim points (NaN rows: keep the pan).
+    max_pan_rate : float or ndarray
+    dt : float
+
+    Examples
+    --------
+    A robot that believes it faces 0.1 rad more to the left than it does aims
+    0.1 rad too far right of a point straight ahead:
+
+    >>> pan_in_belief(np.array([0.0]), np.zeros((1, 3)), np.array([[0.0, 0.0, 0.1]]),
+    ...               np.array([[1.0, 0.0]]), np.inf, 0.1).round(6)
+    array([-0.1])
+    """
+    from ..controllers.pan import pan_step
+
+    offset = believed[:, 2] - state[:, 2]  # believed heading minus true: the pose error
+    bel_pan = pan + offset
+    turned = pan_step(bel_pan, believed, aims, max_pan_rate, dt)
+    delta = np.remainder(turned - bel_pan + np.pi, 2.0 * np.pi) - np.pi
+    out: FloatArray = np.remainder(pan + delta + np.pi, 2.0 * np.pi) - np.pi
+    return out
+
+
+def pose_covariance(localizer: Any, m: int) -> FloatArray:
+    """The localizer's pose covariance ``(M, 3, 3)``; zeros if it reports none."""
+    try:
+        cov = np.asarray(localizer.covariance, dtype=np.float64)
+    except (AttributeError, NotImplementedError, RuntimeError):
+        return np.zeros((m, 3, 3))
+    return cov if cov.shape == (m, 3, 3) else np.zeros((m, 3, 3))
 
 
 def reset_state(*parts: Any) -> None:

@@ -14,7 +14,7 @@ import numpy as np
 
 from .trace import Trace
 
-__all__ = ["SAMPLE_FIELDS", "Recorder"]
+__all__ = ["OPTIONAL_SAMPLE_FIELDS", "SAMPLE_FIELDS", "Recorder"]
 
 #: per-sample fields: name -> (shape after the sample axis as a function of (M, K), dtype)
 SAMPLE_FIELDS: dict[str, tuple[str, type]] = {
@@ -33,6 +33,14 @@ SAMPLE_FIELDS: dict[str, tuple[str, type]] = {
     "targets_estimated": ("K3", np.float64),
 }
 
+#: per-sample fields recorded only when asked for (a run with a tracker); traces
+#: without them (perfect perception) keep exactly the arrays they had
+OPTIONAL_SAMPLE_FIELDS: dict[str, tuple[str, type]] = {
+    "gospa": ("", np.float64),
+    "target_track": ("K", np.int64),
+    "tracks_confirmed": ("", np.int64),
+}
+
 
 def _shape(code: str, m: int, k: int) -> tuple[int, ...]:
     dims = {"M": m, "K": k}
@@ -49,6 +57,9 @@ class Recorder:
     n_robots, n_targets : int
     capacity : int, optional
         Samples to allocate at first (grows by doubling); default 64.
+    optional : sequence of str, optional
+        Names of :data:`OPTIONAL_SAMPLE_FIELDS` to record too (then required in
+        every :meth:`append`).
 
     Examples
     --------
@@ -65,13 +76,17 @@ class Recorder:
     (3, [0.0, 0.1])
     """
 
-    def __init__(self, n_robots: int, n_targets: int, *, capacity: int = 64) -> None:
+    def __init__(self, n_robots: int, n_targets: int, *, capacity: int = 64,
+                 optional: tuple[str, ...] = ()) -> None:
         self.n_robots, self.n_targets = int(n_robots), int(n_targets)
         self._n = 0
-        self._arrays = {
+        fields = dict(SAMPLE_FIELDS)
+        for name in optional:
+            fields[name] = OPTIONAL_SAMPLE_FIELDS[name]
+        self._arrays: dict[str, np.ndarray] = {
             name: np.empty((max(capacity, 1), *_shape(code, self.n_robots, self.n_targets)),
                            dtype=dtype)
-            for name, (code, dtype) in SAMPLE_FIELDS.items()
+            for name, (code, dtype) in fields.items()
         }
         self._plan_times: list[float] = []
 
@@ -79,7 +94,8 @@ class Recorder:
         return self._n
 
     def append(self, **sample: Any) -> None:
-        """Add one sample; every name of :data:`SAMPLE_FIELDS` must be given."""
+        """Add one sample; every name of :data:`SAMPLE_FIELDS` (and the optional ones
+        asked for) must be given."""
         n = self._n
         if n == len(self._arrays["t"]):
             self._arrays = {name: np.concatenate([arr, np.empty_like(arr)])
@@ -92,10 +108,15 @@ class Recorder:
         """Note a planning step at time ``t``."""
         self._plan_times.append(float(t))
 
-    def arrays(self, upto: int | None = None) -> dict[str, np.ndarray]:
-        """Copies of the first ``upto`` samples (default all) of every field."""
+    def arrays(self, upto: int | None = None, *, start: int = 0) -> dict[str, np.ndarray]:
+        """Copies of samples ``start`` to ``upto`` (default all) of every field.
+
+        A window (``start``) costs only its own length, so reading each period's
+        samples as a run goes is linear in the run's length.
+        """
         n = self._n if upto is None else max(0, min(int(upto), self._n))
-        out = {name: arr[:n].copy() for name, arr in self._arrays.items()}
+        lo = max(0, min(int(start), n))
+        out = {name: arr[lo:n].copy() for name, arr in self._arrays.items()}
         t_end = out["t"][-1] if n else -np.inf
         out["plan_times"] = np.array([t for t in self._plan_times if t <= t_end])
         return out
@@ -103,4 +124,4 @@ class Recorder:
     def trace(self, *, upto: int | None = None, **fields: Any) -> Trace:
         """A :class:`Trace` of the first ``upto`` samples; ``fields`` are the trace's others
         (``spec``, ``world``, ``meta``, ...)."""
-        return Trace(**self.arrays(upto), **fields)
+        return Trace(**self.arrays(upto), **fields)  # type: ignore[arg-type]

@@ -52,6 +52,7 @@ from ..dynamics.battery import Battery, energy_draw
 from ..dynamics.unicycle import UnicycleLimits
 from ..errors import ParameterError, ParameterTypeError, SimulationError
 from ..evaluation import ViewSpec
+from ..perception.base import TrackerBase
 from ..perception.estimator import PerfectTargets
 from ..perception.localizer import PerfectLocalizer
 from ..rng import Seed, make_rng
@@ -59,12 +60,20 @@ from ..targets.base import MotionModel
 from ..targets.visitors import Traffic
 from ..world.navigation import NavigationParams
 from ..world.region import Region
-from .perception_hooks import Localizer, believed_state, feed_observers, reset_state
+from .perception_hooks import (
+    Localizer,
+    believed_state,
+    feed_observers,
+    pan_in_belief,
+    pose_covariance,
+    reset_state,
+)
 from .recorder import Recorder
 from .scoring import score_sample
 from .state import SimState
 from .team import Team
 from .trace import Trace
+from .tracking_mode import TrackingLoop, TrackScoring
 from .world_mode import WorldDriver, default_navigation
 
 __all__ = ["Overrides", "Simulation"]
@@ -112,12 +121,29 @@ class Simulation:
     pans : array_like, shape (M,), optional
         Initial pan angles (world frame); default the headings.
     estimator : optional
-        Target estimator (``estimate(t, true_targets, rng)``, optionally
-        ``observe_from``); default perfect.
+        The target side of perception. A tracker
+        (:class:`frontview.perception.TrackerBase`, e.g. ``"gnn"``) sees only the
+        ``sensor``'s scans and the believed camera poses; the policy then gets
+        its confirmed tracks and the pan cameras aim at them
+        (:mod:`frontview.sim.tracking_mode`). Default perfect knowledge
+        (:class:`~frontview.perception.PerfectTargets`). An older estimator
+        with ``estimate(t, true_targets, rng)`` is still run, but reads the
+        truth: a stand-in for tests.
     localizer : Localizer, optional
-        Estimates the robot poses every ``dt``; the policy and the
-        controllers use the estimates, the commands move the true robots.
-        Default perfect. In a world the navigator still steers with the true poses.
+        Estimates the robot poses every ``dt`` from the ``pose_sensor``'s
+        readings (:meth:`~frontview.perception.RobotLocalizer.localize`); the
+        policy, the controllers, the pan servo and (in a world) the navigator
+        use the estimates, the commands move the true robots. Default perfect.
+        An object with only ``update(t, true_poses, rng)`` reads the truth
+        (a test stand-in).
+    sensor : SensorBase, optional
+        The target sensor of a tracker (default
+        :class:`frontview.sensors.CameraSensor` with its defaults).
+    pose_sensor : SensorBase, optional
+        The localizer's sensor (default ``localizer.default_sensor()``).
+    scoring : TrackScoring, optional
+        GOSPA's cut-off and order, also the observer mapping's cut-off
+        (default ``TrackScoring()``: 1 m, p = 1).
     world : Region, optional
         The region S; default None, the open plane. The policy should place
         inside it too (the scenario builder gives it the world).
@@ -180,6 +206,9 @@ class Simulation:
         pans: Any = None,
         estimator: Any = None,
         localizer: Localizer | None = None,
+        sensor: Any = None,
+        pose_sensor: Any = None,
+        scoring: TrackScoring | None = None,
         world: Region | None = None,
         navigation: NavigationParams | None = None,
         traffic: Traffic | None = None,
@@ -213,8 +242,8 @@ class Simulation:
         kinds = (bodies,) * m if isinstance(bodies, str) else tuple(bodies)
         if len(kinds) != m:
             raise ParameterError(f"bodies must be one name or {m} of them, got {len(kinds)}")
-        for kind in kinds:
-            BODIES.lookup(kind)
+        for body_name in kinds:
+            BODIES.lookup(body_name)
         self.team = Team(kinds, self.limits)
         if pans is None:
             self.pans = poses[:, 2].copy()
@@ -227,6 +256,29 @@ class Simulation:
         if not isinstance(self.localizer, Localizer):
             raise ParameterTypeError(
                 f"localizer must have update(t, true_poses, rng), got {localizer!r}")
+        self.pose_sensor = pose_sensor
+        if pose_sensor is None and type(self.localizer) is not PerfectLocalizer:
+            try:
+                self.pose_sensor = self.localizer.default_sensor()  # type: ignore[attr-defined]
+            except (AttributeError, NotImplementedError):
+                self.pose_sensor = None  # an old-style localizer: update(t, true_poses, rng)
+        _check_fits(self.pose_sensor, self.localizer, "pose_sensor", "localizer", "poses")
+        self.tracking: TrackingLoop | None = None
+        if isinstance(self.estimator, TrackerBase):
+            from ..sensors.camera import CameraSensor
+
+            target_sensor = CameraSensor() if sensor is None else sensor
+            _check_fits(target_sensor, self.estimator, "sensor", "estimator", "targets")
+            period = getattr(target_sensor, "period", None)
+            every = (config.steps_per_plan if period is None
+                     else max(1, round(period / config.dt)))
+            options = getattr(self.estimator, "options", None)
+            self.tracking = TrackingLoop(
+                target_sensor, self.estimator, TrackScoring() if scoring is None else scoring,
+                every, world, lead_time=float(getattr(options, "lead_time", 0.0)))
+        elif sensor is not None:
+            raise ParameterError("sensor needs a tracker as estimator (frontview.perception."
+                                 "TRACKERS); the perfect estimator senses nothing")
         default_thr = getattr(policy, "threshold", None)
         self.threshold = float(threshold if threshold is not None
                                else default_thr if isinstance(default_thr, (int, float))
@@ -257,7 +309,9 @@ class Simulation:
         target_rng, self._estimate_rng = rng.spawn(2)
         # a third child: the first two (and so every existing seed's run) stay as they were
         (self._localize_rng,) = rng.spawn(1)
-        reset_state(self.estimator, self.localizer)
+        reset_state(self.estimator, self.localizer, self.pose_sensor)
+        if self.tracking is not None:
+            self.tracking.reset(self.n_robots)
         self._perfect_poses = type(self.localizer) is PerfectLocalizer
         n_steps, dt = cfg.n_steps, cfg.dt
         m, k = self.n_robots, len(self.targets)
@@ -280,7 +334,10 @@ class Simulation:
                 self.world, self.navigation or default_navigation(self.limits, dt),
                 self.limits, dt, self.spec, self.idle or IdlePolicy(), self.poses,
             )
-        self.recorder = Recorder(m, k, capacity=n_steps // cfg.record_every + 2)
+        self.recorder = Recorder(
+            m, k, capacity=n_steps // cfg.record_every + 2,
+            optional=() if self.tracking is None else ("gospa", "target_track",
+                                                       "tracks_confirmed"))
         self._state = self.team.initial_state(self.poses)
         self._pan = self.pans.copy()
         self._energy = np.zeros(m)
@@ -292,6 +349,7 @@ class Simulation:
         self._plan: Any = None
         self._last_estimate: FloatArray | None = None
         self._believed = self._state[:, :3]
+        self._pose_cov = np.zeros((m, 3, 3))
         self._i = 0
         self._sensed = -1  # the step whose localization (and plan, if due) is done
         self._goal_override: FloatArray | None = None
@@ -334,8 +392,16 @@ class Simulation:
             available=self._alive.copy(), targets=self._paths[i].copy(),
             present=self._present_at[i].copy(), estimates=np.array(est, copy=True),
             plan=self._plan, goals=self._goals.copy(), observer=self._observer.copy(),
-            done=self.done,
+            done=self.done, **self._track_state(),
         )
+
+    def _track_state(self) -> dict[str, Any]:
+        if self.tracking is None:
+            return {}
+        conf = self.tracking.tracks.confirmed_tracks()
+        _, robot = self.tracking._current(conf.time)
+        return {"tracks": conf.poses(), "track_ids": conf.ids.copy(),
+                "track_observer": robot.astype(np.int64)}
 
     def _localized_view(self) -> FloatArray:
         # the beliefs as of the last localization (the truth under perfect localization)
@@ -487,18 +553,50 @@ class Simulation:
         self._goal_vel = np.where(rows[:, None], 0.0, self._goal_vel)
 
     def _sense(self, i: int) -> None:
-        """Localize at step ``i`` and, at a planning step, estimate and plan."""
+        """Localize at step ``i``, scan when due and, at a planning step, estimate and plan.
+
+        The sensors (the pose sensor, the target sensor) are the only readers of
+        the truth here; everything after them works on measurements and beliefs.
+        """
         if self._sensed == i:
             return
+        if i // self.config.steps_per_plan > self._override_period:
+            # overrides lapse with their period (here, so propose() never sees stale ones)
+            self._goal_override = self._command_override = None
         t = float(self._times[i])
         state = self._state
         # perfect localization is the truth: skip the call and the copies (the hot loop)
-        self._believed = state[:, :3] if self._perfect_poses else np.asarray(
-            self.localizer.update(t, state[:, :3], self._localize_rng), dtype=np.float64)
+        if self._perfect_poses:
+            self._believed = state[:, :3]
+        elif self.pose_sensor is not None:
+            readings = self.pose_sensor.measure(t, state[:, :3], self._localize_rng)
+            self._believed = np.asarray(self.localizer.localize(readings),  # type: ignore[attr-defined]
+                                        dtype=np.float64)
+            self._pose_cov = pose_covariance(self.localizer, self.n_robots)
+        else:  # an old-style localizer reads the truth itself
+            self._believed = np.asarray(
+                self.localizer.update(t, state[:, :3], self._localize_rng), dtype=np.float64)
         self._sensed = i
+        tracking = self.tracking
+        if tracking is not None and i % tracking.scan_every == 0:
+            bel_cams = np.column_stack([
+                self._believed[:, :2], self._believed[:, 2] + (self._pan - state[:, 2])])
+            tracking.scan(t, self._paths[i], np.column_stack([state[:, :2], self._pan]),
+                          self._alive.copy(), self._estimate_rng, bel_cams, self._pose_cov)
         if i % self.config.steps_per_plan:
             return
         tic = time.perf_counter()
+        if tracking is not None:
+            self._plan_tracks(t, tracking)
+        else:
+            self._plan_targets(i, t)
+        self._apply_goal_override()
+        self.recorder.plan(t)
+        self._plan_s += time.perf_counter() - tic
+
+    def _plan_targets(self, i: int, t: float) -> None:
+        """Plan on the estimates of the present targets (perfect, or an old-style estimator)."""
+        state = self._state
         tgt, present = self._paths[i], self._present_at[i]
         alive, k = self._alive, self._paths.shape[1]
         feed_observers(self.estimator, state, self._pan, self._believed, alive, tgt[present],
@@ -515,40 +613,73 @@ class Simulation:
         goals[~alive] = np.nan
         if self._driver is not None:
             self._driver.learn(seen_now)
-            goals = self._driver.idle_goals(state[:, :2], goals, alive)
+            goals = self._driver.idle_goals(self._believed[:, :2], goals, alive)
         self._goals, self._observer = goals, observer
         if self.config.goal_motion == "extrapolate":
             self._goal_vel = self._goal_velocities(estimate, self._last_estimate)
-        self._apply_goal_override()
         self._last_estimate, self._plan = estimate, plan
-        self.recorder.plan(t)
-        self._plan_s += time.perf_counter() - tic
+
+    def _plan_tracks(self, t: float, tracking: TrackingLoop) -> None:
+        """Plan on the confirmed tracks (K_est of them): measurements and beliefs only."""
+        alive = self._alive
+        seen_now, conf = tracking.plan_inputs(t)
+        # hysteresis compares targets by index: only valid for the same tracks in the same order
+        previous = self._plan if tracking.same_tracks(conf) else None
+        plan = self.policy.plan(self._believed, seen_now, available=alive.copy(),
+                                energy_used=self._energy.copy(), previous=previous)
+        goals = np.array(plan.robot_goals(), dtype=np.float64)
+        tracking.planned(conf, plan.observer())
+        goals[~alive] = np.nan
+        if self._driver is not None:
+            self._driver.learn(seen_now)
+            goals = self._driver.idle_goals(self._believed[:, :2], goals, alive)
+        self._goals = goals
+        if self.config.goal_motion == "extrapolate":
+            self._goal_vel = tracking.goal_velocities(goals)
+        self._plan = plan
 
     def _tick(self) -> None:
         """One integration step: sense (and plan), pan, record, move."""
         i, cfg = self._i, self.config
         dt, n_steps = cfg.dt, cfg.n_steps
-        if i // cfg.steps_per_plan > self._override_period:  # overrides lapse with their period
-            self._goal_override = self._command_override = None
         self._sense(i)
         tic = time.perf_counter()
         state, alive, m = self._state, self._alive, self.n_robots
         tgt, present, observer = self._paths[i], self._present_at[i], self._observer
-        # a robot with an empty battery observes nothing, whatever the plan said,
-        # and nobody observes a target that has left
-        seen = np.where(observer >= 0, alive[np.maximum(observer, 0)], False) & present
-        obs = np.where(seen, observer, -1)
-        self._pan = pan = pan_step(self._pan, state, aim_points(tgt, obs, m),
-                                   self.camera.max_pan_rate, dt)
+        tracking = self.tracking
+        t = float(self._times[i])
+        if tracking is None:
+            # a robot with an empty battery observes nothing, whatever the plan said,
+            # and nobody observes a target that has left
+            seen = np.where(observer >= 0, alive[np.maximum(observer, 0)], False) & present
+            obs = np.where(seen, observer, -1)
+            aims = aim_points(tgt, obs, m)
+        else:  # the pan servo aims at the robot's tracks (beliefs only)
+            aims = tracking.aims(t, alive)
+        if self._perfect_poses:
+            self._pan = pan = pan_step(self._pan, state, aims, self.camera.max_pan_rate, dt)
+        else:  # turned from where the robot believes it is and looks
+            self._pan = pan = pan_in_belief(self._pan, state, self._believed, aims,
+                                            self.camera.max_pan_rate, dt)
         if i % cfg.record_every == 0 or i == n_steps:
+            extra: dict[str, Any] = {}
+            if tracking is None:
+                est = self._last_estimate
+            else:  # scoring: the truth against the tracks (see tracking_mode)
+                observer, ids, gospa, est = tracking.score(t, tgt)
+                seen = np.where(observer >= 0, alive[np.maximum(observer, 0)], False) & present
+                obs = np.where(seen, observer, -1)
+                self._observer = obs
+                self._last_estimate = est
+                extra = {"gospa": gospa, "target_track": ids,
+                         "tracks_confirmed": int(tracking.tracks.confirmed.sum())}
             cam, each = score_sample(state, pan, obs, tgt, present, self.spec, self.world)
-            est = self._last_estimate
             self.recorder.append(
                 t=self._times[i], robots=np.column_stack([state[:, :3], pan]),
                 targets=tgt, goals=self._goals, observer=obs, camera_eval=cam,
                 target_eval=each, energy=self._energy, distance=self._distance,
                 available=alive, active=present, robots_estimated=self._believed,
-                targets_estimated=np.nan if est is None else est,
+                targets_estimated=np.nan if est is None else est, **extra,
             )
         if i < n_steps:
             self._move(dt)
@@ -567,9 +698,11 @@ class Simulation:
                 command = np.where(rows[:, None], over, command)
             new, moved, turned = self.team.step(state, command, dt, ~alive)
         else:  # the navigator's velocity, tracked by each body (world_mode)
-            new, moved, turned = self._driver.step(state, goals, alive, dt, self.team, over)
+            new, moved, turned = self._driver.step(
+                state, goals, alive, dt, self.team, over,
+                believed=None if self._perfect_poses else self._believed)
         self._state = new
-        draw = energy_draw(moved, turned, dt, self.battery)
+        draw = energy_draw(moved, turned, dt, self.battery, asleep=self._asleep(goals))
         capacity = self.battery.capacity
         self._energy = np.minimum(self._energy + np.where(alive, draw, 0.0), capacity)
         self._distance = self._distance + moved
@@ -579,6 +712,12 @@ class Simulation:
             if self._driver is not None:  # a goal drifting with its targets stays in S
                 goals = self._driver.keep_free(goals)
             self._goals = goals
+
+    def _asleep(self, goals: FloatArray) -> Any:
+        """Robots asleep this step: released (no goal) by a plan that puts them to sleep."""
+        if self.battery.sleep_power is None or not getattr(self._plan, "sleep_released", False):
+            return None
+        return np.isnan(goals[:, 0])
 
     def _goal_velocities(self, estimate: FloatArray, last: FloatArray | None) -> FloatArray:
         """Mean velocity of each robot's targets over the last ``dT`` (0 at the first plan)."""
@@ -613,12 +752,38 @@ class Simulation:
             "seed": getattr(self, "_seed", None),
             "indexing": "robots and targets from 0 in arrays; camera i+1 in plots",
         }
+        if self.tracking is not None:
+            meta["tracking"] = {
+                "tracker": getattr(self.tracking.tracker, "name", type(self.tracking.tracker)
+                                   .__name__),
+                "sensor": getattr(self.tracking.sensor, "name", ""),
+                "scan_every": self.tracking.scan_every,
+                "gospa": self.tracking.scoring.to_dict(),
+            }
         if self._driver is not None:
             # the world is the trace's typed field, not a meta entry
             meta.update({k: v for k, v in self._driver.meta().items() if k != "world"})
             meta["traffic"] = None if self.traffic is None else self.traffic.to_dict()
         meta.update(self.meta)
         return meta
+
+
+def _check_fits(sensor: Any, consumer: Any, sensor_name: str, consumer_name: str,
+                role: str) -> None:
+    """A sensor must sense what its consumer needs and produce what it consumes."""
+    if sensor is None:
+        return
+    got = getattr(sensor, "role", role)
+    if got != role:
+        raise ParameterError(f"{sensor_name} must sense {role}, got a sensor of {got}: "
+                             f"{sensor!r}")
+    produces, consumes = getattr(sensor, "produces", None), getattr(consumer, "consumes", None)
+    if isinstance(produces, type) and isinstance(consumes, type) and not issubclass(
+            produces, consumes):
+        raise ParameterError(
+            f"{consumer_name} {getattr(consumer, 'name', type(consumer).__name__)!r} consumes "
+            f"{consumes.__name__}, but {sensor_name} {getattr(sensor, 'name', '')!r} produces "
+            f"{produces.__name__}")
 
 
 def _check_world(world: Any, navigation: Any, traffic: Any, idle: Any) -> None:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -53,6 +53,15 @@ class SimState:
         Robot assigned to each target by the latest plan (-1: none).
     done : bool
         Whether the run has reached its duration.
+    tracks : ndarray, shape (J, 3)
+        With a tracker: the confirmed tracks' ``x, y, phi`` as of the last
+        scan, what the team believes about the targets (J need not be K).
+        Empty otherwise.
+    track_ids : ndarray of int, shape (J,)
+        Their identities.
+    track_observer : ndarray of int, shape (J,)
+        The robot the plan in force gave each track (-1: none, e.g. a track
+        confirmed after the plan).
     """
 
     t: float
@@ -70,6 +79,9 @@ class SimState:
     goals: FloatArray
     observer: np.ndarray
     done: bool
+    tracks: FloatArray = field(default_factory=lambda: np.empty((0, 3)))
+    track_ids: np.ndarray = field(default_factory=lambda: np.empty(0, dtype=np.int64))
+    track_observer: np.ndarray = field(default_factory=lambda: np.empty(0, dtype=np.int64))
 
     def __post_init__(self) -> None:
         for value in vars(self).values():

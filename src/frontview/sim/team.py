@@ -49,8 +49,8 @@ class Team:
             if len(names) == 1:
                 self.groups.append((cls(limits), None))
             else:
-                rows = np.flatnonzero(np.array(self.kinds) == name)
-                self.groups.append((cls(limits.take(rows)), rows))
+                picked = np.flatnonzero(np.array(self.kinds) == name)
+                self.groups.append((cls(limits.take(picked)), picked))
         self.exact_velocity = np.zeros(m, dtype=bool)
         for body, rows in self.groups:
             self.exact_velocity[slice(None) if rows is None else rows] = body.exact_velocity

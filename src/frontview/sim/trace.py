@@ -44,12 +44,15 @@ TRACE_ARRAYS = (
     "active",
     "robots_estimated",
     "targets_estimated",
+    "gospa",
+    "target_track",
+    "tracks_confirmed",
 )
 
 #: arrays a trace may lack: older files, and the reference quantities before
 #: :func:`frontview.metrics.with_reference` computes them; see :meth:`Trace.load`
 OPTIONAL_ARRAYS = ("active", "robots_estimated", "targets_estimated", "single_camera_best",
-                   "single_camera_goal")
+                   "single_camera_goal", "gospa", "target_track", "tracks_confirmed")
 
 #: meta_json keys that are typed fields of a :class:`Trace`
 _TYPED_META = ("spec", "world", "threshold")
@@ -109,6 +112,16 @@ class Trace:
         absent. At a planning step it is compared with the truth by
         :func:`frontview.metrics.target_position_rmse`. Default (and with
         perfect perception at the planning steps) ``targets``.
+    gospa : ndarray, shape (T,), or None
+        With a tracker: GOSPA between the present true targets and the
+        confirmed tracks at each sample (:mod:`frontview.perception.gospa`,
+        cut-off and order in ``meta["tracking"]``). None without one.
+    target_track : ndarray of int, shape (T, K), or None
+        With a tracker: the identity of the confirmed track matched to target
+        k at each sample (GOSPA's assignment), -1 for none: what identity
+        switches, purity and the time to a first track are computed from.
+    tracks_confirmed : ndarray of int, shape (T,), or None
+        With a tracker: the number of confirmed tracks.
     spec : ViewSpec
         The evaluation model the run was scored with.
     world : Region or None
@@ -138,6 +151,9 @@ class Trace:
     targets_estimated: FloatArray | None = None
     single_camera_best: FloatArray | None = None
     single_camera_goal: FloatArray | None = None
+    gospa: FloatArray | None = None
+    target_track: np.ndarray | None = None
+    tracks_confirmed: np.ndarray | None = None
     spec: ViewSpec = field(default_factory=lambda: ViewSpec(1.0, 0.2))
     world: Region | None = None
     threshold: float = 0.5
@@ -180,6 +196,9 @@ class Trace:
             if np.shape(getattr(self, name)) != tuple(like):
                 raise ParameterError(f"Trace.{name} must have shape {tuple(like)}, got "
                                  f"{np.shape(getattr(self, name))}")
+        if self.target_track is not None and np.shape(self.target_track) != want:
+            raise ParameterError(f"Trace.target_track must have shape {want}, got "
+                                 f"{np.shape(self.target_track)}")
 
     @property
     def n_robots(self) -> int:

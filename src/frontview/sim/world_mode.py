@@ -212,7 +212,7 @@ class WorldDriver:
 
     def step(
         self, state: FloatArray, goals: FloatArray, alive: np.ndarray, dt: float, team: Team,
-        override: FloatArray | None = None,
+        override: FloatArray | None = None, *, believed: FloatArray | None = None,
     ) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Move the team one step towards ``goals`` (NaN: hold) without collisions.
 
@@ -226,6 +226,12 @@ class WorldDriver:
             The bodies that track the navigator's velocities.
         override : ndarray, shape (M, 2), optional
             Body commands that replace the tracking of some robots (NaN rows: none).
+        believed : ndarray, shape (M, 3), optional
+            The robots' believed poses (the localizer's). When given, the
+            navigator plans, the bodies track and the step-safety check runs
+            on the beliefs: the robots decide with what they know; the
+            commands then move the true bodies (and a stop holds them).
+            Default: the true poses (perfect localization).
 
         Returns
         -------
@@ -233,14 +239,18 @@ class WorldDriver:
             The new body states ``(M, 5)``, and the distance driven and angle
             turned by each robot in the step.
         """
-        p = state[:, :2]
+        view = state
+        if believed is not None:  # decide on the beliefs (speeds are the body's own)
+            view = np.array(state, dtype=np.float64, copy=True)
+            view[:, :3] = believed
+        p = view[:, :2]
         target = np.where(np.isnan(goals), self.hold, goals)
         target = np.where(alive[:, None], target, p)  # an empty battery: stay put
         self.navigator.set_goals(p, target)
         v = self.navigator.step(p, max_speed=self.vmax)
         v[~alive] = 0.0
         self.navigator.velocities[~alive] = 0.0
-        command = team.to_velocity(state, v, dt)
+        command = team.to_velocity(view, v, dt)
         check = ~team.exact_velocity
         if override is not None:
             rows = ~np.isnan(override[:, 0])
@@ -248,8 +258,21 @@ class WorldDriver:
             check = check | rows
         out, moved, turned = team.step(state, command, dt, ~alive)
         if check.any():
-            out, moved, turned = self._emergency_stops(state, out, moved, turned, check, dt)
-            self.navigator.velocities = (out[:, :2] - p) / dt
+            if believed is None:
+                out, moved, turned = self._emergency_stops(state, out, moved, turned, check, dt)
+                self.navigator.velocities = (out[:, :2] - p) / dt
+            else:  # the robots check the step they predict from their beliefs
+                predicted, _, _ = team.step(view, command, dt, ~alive)
+                stopped, _, _ = self._emergency_stops(view, predicted, moved, turned, check, dt)
+                stop = np.all(stopped[:, :3] == view[:, :3], axis=1) & ~np.all(
+                    predicted[:, :3] == view[:, :3], axis=1)
+                if stop.any():
+                    out = out.copy()
+                    out[stop, :3] = state[stop, :3]
+                    out[stop, 3:] = 0.0
+                    moved, turned = np.where(stop, 0.0, moved), np.where(stop, 0.0, turned)
+                self.navigator.velocities = np.where(stop[:, None], 0.0, (predicted[:, :2] - p)
+                                                     / dt)
         return out, moved, turned
 
     def _emergency_stops(

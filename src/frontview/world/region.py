@@ -202,6 +202,12 @@ class Region:
         raw_obstacles = data.get("obstacles") or []
         if not isinstance(raw_obstacles, Sequence) or isinstance(raw_obstacles, str):
             raise ScenarioError(f"{where}.obstacles must be a list, got {raw_obstacles!r}")
+        for i, o in enumerate(raw_obstacles):
+            if isinstance(o, Mapping) and not o:  # degenerate: no shape key at all
+                raise ScenarioError(
+                    f"{where}.obstacles[{i}] is an empty mapping; expected a list of [x, y], "
+                    "{rect: [...]} or {circle: [x, y, r]}"
+                )
         obstacles = [_shape(o, f"{where}.obstacles[{i}]") for i, o in enumerate(raw_obstacles)]
         try:
             portals = {}
