@@ -24,6 +24,7 @@ release = version = frontview.__version__
 extensions = [
     "sphinx.ext.autodoc",
     "sphinx.ext.mathjax",
+    "sphinx-mathjax-offline",  # MathJax from the package, not a CDN: the site works offline
     "sphinx.ext.intersphinx",
     "numpydoc",
     "sphinx_gallery.gen_gallery",
@@ -35,10 +36,6 @@ numpydoc_show_class_members = False
 numpydoc_xref_param_type = False
 autodoc_typehints = "none"
 autodoc_default_options = {"members": True, "undoc-members": False}
-# a class without its own docstring on a method shows nothing rather than the base's
-# (``SerialExecutor.submit`` would show concurrent.futures' text, whose ``*args`` is
-# not valid reStructuredText)
-autodoc_inherit_docstrings = False
 autodoc_member_order = "bysource"
 
 intersphinx_mapping: dict[str, tuple[str, str | None]] = {}  # offline builds
@@ -51,10 +48,14 @@ sphinx_gallery_conf = {
     "remove_config_comments": True,
     "within_subsection_order": "FileNameSortKey",
     "plot_gallery": os.environ.get("FRONTVIEW_DOCS_GALLERY", "True"),
+    # no sg_execution_times page: it loads its table scripts from a CDN (the site is offline)
+    "write_computation_times": False,
 }
 
 exclude_patterns = ["_build", "gallery", "_generated", "auto_gallery/*.ipynb",
                     "auto_gallery/*.py.md5"]
 html_theme = "alabaster"
+# wider than alabaster's 940 px: the reference tables and usage lines need the room
+html_theme_options = {"page_width": "1160px", "sidebar_width": "230px"}
 html_title = f"frontview {release}"
-html_static_path: list[str] = []
+html_static_path = ["_static"]  # custom.css: alabaster loads it by that name

@@ -105,3 +105,9 @@ def test_top_level_help_imports_no_command_module():
                    "    try:\n        main(['--help'])\n    except SystemExit:\n        pass")
     assert [m for m in mods if m.startswith("frontview.commands")] == []
     assert "scipy" not in mods and "matplotlib" not in mods and "numpy" not in mods
+
+
+def test_every_command_has_a_summary_for_the_top_level_help():
+    from frontview.cli import COMMANDS, SUMMARIES
+
+    assert set(COMMANDS) == set(SUMMARIES)

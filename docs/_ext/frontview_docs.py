@@ -2,13 +2,15 @@
 
 At ``builder-inited`` it writes, under ``_generated/`` beside the sources:
 
-* ``scenario-reference.rst`` and ``scenario.schema.json``: the scenario-file
-  reference and the JSON Schema, both from
-  :mod:`frontview.scenario.reference` (one walk over the live dataclasses);
+* ``scenario.schema.json`` and ``scenario-reference.rst``: the JSON Schema of
+  scenario files (:mod:`frontview.scenario.reference`, one walk over the live
+  dataclasses) and the reference page rendered from it
+  (:mod:`scenario_reference`, beside this file);
 * ``cli-reference.rst``: every command of :func:`frontview.cli.build_parser`
   with its usage, description, arguments and help.
 
-Files are rewritten only when their text changes, so incremental builds stay
+The schema is also copied to the root of the built site. Files are
+rewritten only when their text changes, so incremental builds stay
 incremental. The pages ``reference/scenario.rst`` and ``reference/cli.rst``
 include them.
 """
@@ -29,7 +31,7 @@ def _write(path: Path, text: str) -> None:
 
 
 def _cell(text: str) -> str:
-    """Help text in a table cell: argparse's ``%`` escapes undone, RST markup kept literal."""
+    """Help text on one line, with the characters that are markup in RST escaped."""
     text = " ".join((text or "").split())
     for char in "*|":
         text = text.replace(char, "\\" + char)
@@ -93,7 +95,9 @@ def cli_reference() -> str:
 
 
 def generate(app: Any) -> None:
-    from frontview.scenario.reference import reference_rst, scenario_schema
+    from scenario_reference import reference_rst
+
+    from frontview.scenario.reference import scenario_schema
 
     out = Path(app.srcdir) / "_generated"
     schema = scenario_schema()
@@ -102,6 +106,14 @@ def generate(app: Any) -> None:
     _write(out / "cli-reference.rst", cli_reference())
 
 
+def publish_schema(app: Any, exception: Exception | None) -> None:
+    """The JSON Schema at the site's root too: a stable address for editors."""
+    source = Path(app.srcdir) / "_generated" / "scenario.schema.json"
+    if exception is None and app.builder.format == "html" and source.is_file():
+        _write(Path(app.outdir) / source.name, source.read_text(encoding="utf-8"))
+
+
 def setup(app: Any) -> dict[str, Any]:
     app.connect("builder-inited", generate)
+    app.connect("build-finished", publish_schema)
     return {"parallel_read_safe": True, "parallel_write_safe": True}

@@ -34,6 +34,8 @@ SUMMARIES = {
     "sweep": "run a parameter grid over seeds; write runs and summary tables",
     "view": "write a self-contained HTML replay of a run",
     "export": "write a run as an MCAP log for Foxglove",
+    "node": "run one node of a distributed team (robot, leader or world) over Zenoh",
+    "team": "run a scenario as a distributed team over Zenoh; write trace, metrics, plots",
 }
 
 

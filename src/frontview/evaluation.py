@@ -56,11 +56,11 @@ class ViewSpec:
     Parameters
     ----------
     d_opt : float
-        Optimal camera-target distance, eq. (1); in ``[1e-6, 1e9]``
+        Optimal camera-target distance, m, eq. (1); in ``[1e-6, 1e9]``
         (:data:`MIN_D_OPT`, :data:`~frontview._validate.MAX_COORDINATE`). See
         :func:`frontview.optics.optimal_distance` to derive it from a camera.
     sigma : float
-        Width of the distance Gaussian, eq. (1); > 0, with ``sigma / d_opt`` in
+        Width of the distance Gaussian, m, eq. (1); > 0, with ``sigma / d_opt`` in
         ``[1e-6, 1e6]`` (:data:`MIN_SIGMA_RATIO`, :data:`MAX_SIGMA_RATIO`), the
         domain in which eqs. (1)-(5), their gradients and the placement's Newton
         steps stay in floating-point range.
@@ -73,7 +73,7 @@ class ViewSpec:
         camera watches several targets (eq. 5): all must fit in one image.
         None means unlimited.
     max_range : float or None, optional
-        Targets farther than this get E = 0. None means unlimited.
+        Range, m: targets farther than this get E = 0. None means unlimited.
 
     Examples
     --------

@@ -10,6 +10,7 @@ import pytest
 from frontview.perception import (
     LOCALIZERS,
     TARGET_ESTIMATORS,
+    TRACKERS,
     LocalizerBase,
     TargetEstimatorBase,
     make_localizer,
@@ -90,3 +91,57 @@ def test_unknown_names_get_a_suggestion():
         make_target_estimator("kalmann")
     with pytest.raises(ValueError, match=r"unknown localizer 'becon'.*did you mean 'beacon'"):
         make_localizer("becon")
+
+
+# --- the measurement stages (issue 12): sensors, trackers, localizers from readings -------
+
+
+def test_every_sensor_declares_its_role_and_measurement_type():
+    from frontview.sensors import SENSORS, CameraScan, PoseReadings
+
+    assert {"camera", "beacon", "perfect"} <= set(SENSORS)
+    for name in SENSORS:
+        cls = SENSORS[name]
+        assert cls.role in ("targets", "poses")
+        assert cls.produces is (CameraScan if cls.role == "targets" else PoseReadings)
+
+
+@pytest.mark.parametrize("name", sorted(TRACKERS))
+def test_tracker_conformance(name):
+    from frontview.perception import TrackerBase, make_tracker
+    from frontview.sensors import CameraSensor, Viewpoints, camera_scan
+
+    sensor = CameraSensor(detection_prob=1.0)
+
+    def run():
+        trk, rng = make_tracker(name), np.random.default_rng(2)
+        out = []
+        for i in range(8):
+            t = 0.25 * i
+            cams = _robots(t)
+            scan = camera_scan(t, cams, _targets(t), sensor, rng)
+            views = Viewpoints(cams, np.zeros((2, 3, 3)), np.ones(2, dtype=bool))
+            out.append(trk.update(scan, views))
+        return trk, out
+
+    trk, out = run()
+    assert isinstance(trk, TrackerBase) and trk.name == name and name in TRACKERS
+    last = out[-1].confirmed_tracks()
+    assert len(last) == 2 and np.all(np.isfinite(last.poses()))
+    assert np.all(np.diff(last.ids) > 0)  # identities ascending, never reused
+    again = run()[1][-1].confirmed_tracks()
+    np.testing.assert_array_equal(last.mean, again.mean)  # same seed, same tracks
+    trk.reset()
+    assert len(trk.tracks()) == 0
+
+
+@pytest.mark.parametrize("name", sorted(LOCALIZERS))
+def test_localizers_fed_by_their_default_sensor_match_update(name):
+    loc = make_localizer(name, **LOCALIZER_ARGS.get(name, {}))
+    sensor = loc.default_sensor()
+    rng_a, rng_b = np.random.default_rng(5), np.random.default_rng(5)
+    fed = [loc.localize(sensor.measure(0.2 * i, _robots(0.2 * i), rng_a)) for i in range(10)]
+    other = make_localizer(name, **LOCALIZER_ARGS.get(name, {}))
+    direct = [other.update(0.2 * i, _robots(0.2 * i), rng_b) for i in range(10)]
+    np.testing.assert_array_equal(np.array(fed), np.array(direct))
+    assert loc.covariance.shape == (2, 3, 3)

@@ -122,7 +122,7 @@ def test_gospa_equals_stone_soups_at_every_scan_for_both_trackers(runs):
 
 
 def test_the_trackers_errors_are_comparable(runs):
-    times, truth, mine, theirs = runs
+    _, truth, mine, theirs = runs
     g_mine = np.mean([gospa(truth[i], mine[i], c=C, p=P).distance for i in range(N)])
     g_theirs = np.mean([gospa(truth[i], theirs[i], c=C, p=P).distance for i in range(N)])
     assert 0.0 < g_mine < 0.5 and 0.0 < g_theirs < 0.5

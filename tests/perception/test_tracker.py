@@ -134,7 +134,7 @@ def test_scans_must_not_go_back_and_options_are_checked():
     with pytest.raises(ParameterError, match="views must hold the scan's 1 cameras, got 2"):
         trk.update(scan(2.0, []), Viewpoints(np.zeros((2, 3)), np.zeros((2, 3, 3)),
                                              np.ones(2, dtype=bool)))
-    with pytest.raises(ParameterError, match="TrackerOptions.delete_after must be > 0"):
+    with pytest.raises(ParameterError, match=r"TrackerOptions\.delete_after must be > 0"):
         TrackerOptions(delete_after=0.0)
     with pytest.raises(ParameterError, match="options or keywords, not both"):
         MultiTargetTracker(TrackerOptions(), confirm_hits=2)

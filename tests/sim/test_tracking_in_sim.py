@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import frontview.controllers.pan as pan_module
+import frontview.sim.simulation as simulation_module
 from frontview.metrics import compute_metrics
 from frontview.scenario import build_simulation, builtin_names, parse_scenario
 from frontview.scenario.io import builtin_text, parse_yaml
@@ -41,19 +42,25 @@ class TruthSpy:
         truth = truth[np.isfinite(truth[:, 0])]
         self.calls += 1
         for arr in arrays:
+            if not isinstance(arr, np.ndarray) or arr.dtype.kind != "f":
+                continue  # a plan, a flag, a count: not a pose
             a = np.asarray(arr, dtype=np.float64)
             if a.ndim < 2 or a.shape[-1] < 2 or not a.size or not truth.size:
                 continue
             pts = a.reshape(-1, a.shape[-1])[:, :2]
+            pts = pts[np.isfinite(pts).all(axis=1)]
+            if not pts.size:
+                continue
             d = np.hypot(*(pts[:, None, :] - truth[None, :, :]).transpose(2, 0, 1))
-            if np.nanmin(d) < 1e-12:
+            if d.min() < 1e-12:
                 self.leaks.append(where)
 
-    def wrap(self, owner, name, where):
+    def wrap(self, owner, name, where, n_poses=2):
+        """Spy on ``owner.name``: its first ``n_poses`` arguments are positions or poses."""
         inner = getattr(owner, name)
 
         def spy(*args, **kwargs):
-            self.check(where, *args, *kwargs.values())
+            self.check(where, *args[:n_poses])
             return inner(*args, **kwargs)
 
         setattr(owner, name, spy)
@@ -62,16 +69,36 @@ class TruthSpy:
 def spied_run(sc, monkeypatch, seed=0):
     sim = build_simulation(sc)
     spy = TruthSpy(sim)
-    spy.wrap(sim.policy, "plan", "policy")
+    sim.policy = _Proxy(sim.policy, "plan", spy, "policy")  # policies are frozen
     spy.wrap(sim.team, "to_goals", "controller")
-    monkeypatch.setattr(pan_module, "pan_step", _spy_pan(spy, pan_module.pan_step))
+    spied_pan = _spy_pan(spy, pan_module.pan_step)
+    monkeypatch.setattr(pan_module, "pan_step", spied_pan)
+    monkeypatch.setattr(simulation_module, "pan_step", spied_pan)
     sim.reset(seed)
     if sim._driver is not None:
         spy.wrap(sim._driver.navigator, "set_goals", "navigator")
-        spy.wrap(sim._driver.navigator, "step", "navigator")
+        spy.wrap(sim._driver.navigator, "step", "navigator", n_poses=1)
     while not sim.done:
         sim.step()
     return spy, sim
+
+
+class _Proxy:
+    """``inner`` with its method ``name`` spied on."""
+
+    def __init__(self, inner, name, spy, where):
+        self._inner, self._name, self._spy, self._where = inner, name, spy, where
+
+    def __getattr__(self, attr):
+        value = getattr(self._inner, attr)
+        if attr != self._name:
+            return value
+
+        def spied(*args, **kwargs):
+            self._spy.check(self._where, *args[:2])  # robots, targets
+            return value(*args, **kwargs)
+
+        return spied
 
 
 def _spy_pan(spy, inner):
@@ -84,7 +111,7 @@ def _spy_pan(spy, inner):
 
 @pytest.mark.parametrize(("name", "duration"), [("crowded", 4.0), ("paper-fig4", 3.0)])
 def test_the_decision_makers_never_receive_a_true_pose(name, duration, monkeypatch):
-    spy, sim = spied_run(scenario(name, duration), monkeypatch)
+    spy, _ = spied_run(scenario(name, duration), monkeypatch)
     assert spy.calls > 50 and spy.leaks == []
     # ... and the check can fail: with perfect perception the truth reaches them all
     monkeypatch.undo()

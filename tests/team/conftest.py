@@ -1,4 +1,4 @@
-"""Shared set-up of the team tests: Zenoh on loopback only, short runs."""
+"""Shared set-up of the team tests: short runs of the built-in scenarios."""
 
 from __future__ import annotations
 
@@ -9,18 +9,12 @@ import pytest
 from frontview.scenario import load_scenario
 
 
-def zenoh_missing() -> bool:
-    try:
-        import zenoh  # noqa: F401
-    except ImportError:
-        return True
-    return False
-
-
-needs_zenoh = pytest.mark.skipif(zenoh_missing(), reason="needs the [team] extra (eclipse-zenoh)")
-
-
-def short(name: str, duration: float):
-    """A built-in scenario cut to ``duration`` seconds."""
+def _short(name: str, duration: float):
     sc = load_scenario(name)
     return dataclasses.replace(sc, sim=dataclasses.replace(sc.sim, duration=duration))
+
+
+@pytest.fixture
+def short():
+    """``short(name, duration)``: a built-in scenario cut to ``duration`` seconds."""
+    return _short

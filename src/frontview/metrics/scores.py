@@ -80,6 +80,11 @@ is present at every sample and nothing changes.
     None if none ran out.
 ``depleted``
     Number of robots whose battery is empty at the end.
+``faults``
+    With a scenario's ``faults`` section: per fault, the targets it took a
+    camera off and the time (s, and planning steps) until every one of them
+    was evaluated at or above ``threshold`` again
+    (:func:`frontview.metrics.faults.fault_recovery`); None without faults.
 ``threshold``, ``duration``, ``n_robots``, ``n_targets``
     Echoed for reference.
 
@@ -176,12 +181,14 @@ class Metrics:
     efficiency: float | None = None
     handoffs_per_target_minute: float = 0.0
     camera_changes_per_target_minute: float = 0.0
+    faults: tuple[dict[str, Any], ...] | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """A JSON-ready dict (tuples become lists)."""
         out = asdict(self)
         out["distance"] = list(self.distance)
         out["energy"] = list(self.energy)
+        out["faults"] = None if self.faults is None else [dict(f) for f in self.faults]
         return out
 
     def __repr__(self) -> str:
@@ -424,10 +431,20 @@ def compute_metrics(
         first_good_view_mean=float(fgv[got].mean()) if got.any() else None,
         first_good_view_share=float(got.mean()) if got.size else 0.0,
         targets_present_mean=float(present.sum(axis=1).mean()) if len(trace) else 0.0,
-        **{name: _finite_or_none(fn(trace)) for name, fn in _ESTIMATION_ERRORS.items()},
+        **_estimation_errors(trace),
         **tracking_scores(trace),
         **_bound_and_churn(trace, float(ev.mean()) if ev.size else 0.0),
+        faults=_faults(trace, thr),
     )
+
+
+def _faults(trace: Trace, threshold: float) -> tuple[dict[str, Any], ...] | None:
+    from .faults import fault_recovery
+
+    faults = trace.meta.get("faults")
+    if not faults:
+        return None
+    return tuple(fault_recovery(trace, list(faults.get("events", [])), threshold=threshold))
 
 
 def _bound_and_churn(trace: Trace, mean_evaluation: float) -> dict[str, Any]:
@@ -438,6 +455,10 @@ def _bound_and_churn(trace: Trace, mean_evaluation: float) -> dict[str, Any]:
     return {"bound": bound, "efficiency": efficiency(mean_evaluation, bound),
             "handoffs_per_target_minute": moves.handoffs_per_target_minute,
             "camera_changes_per_target_minute": moves.camera_changes_per_target_minute}
+
+
+def _estimation_errors(trace: Trace) -> dict[str, Any]:
+    return {name: _finite_or_none(fn(trace)) for name, fn in _ESTIMATION_ERRORS.items()}
 
 
 def _finite_or_none(value: float) -> float | None:

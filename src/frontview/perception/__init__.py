@@ -106,7 +106,7 @@ __all__ = [
     "maximum_likelihood_position",
     "measure_ranges",
     "observe_targets",
-    "place_detections",
     "ping_schedule",
+    "place_detections",
     "speed_of_sound",
 ]

@@ -93,7 +93,7 @@ def cv_predict(
 
 
 def _as_r(r_var: Any, k: int) -> FloatArray:
-    """Measurement covariances ``(K, 2, 2)`` from isotropic variances (K,) / a scalar, or as given."""
+    """Measurement covariances ``(K, 2, 2)``: from isotropic variances (K,) or a scalar."""
     r = np.asarray(r_var, dtype=float)
     if r.ndim == 3:
         return np.broadcast_to(r, (k, 2, 2))

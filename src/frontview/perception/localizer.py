@@ -40,7 +40,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from .._validate import FloatArray, as_matrix, non_negative, positive
-from ..errors import InputShapeError, ParameterError, ParameterTypeError
+from ..errors import ParameterError, ParameterTypeError
 from ..sensors.measurements import PoseReadings
 from .base import LocalizerBase, register_localizer
 from .dead_reckoning import DeadReckoning, OdometryModel, wrap_angle

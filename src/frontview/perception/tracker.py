@@ -119,7 +119,8 @@ class TrackerOptions:
     >>> TrackerOptions(confirm_hits=5, confirm_window=4)
     Traceback (most recent call last):
     ...
-    frontview.errors.ParameterError: TrackerOptions.confirm_hits must be in [1, confirm_window=4], got 5
+    frontview.errors.ParameterError: TrackerOptions.confirm_hits must be in [1, confirm_window=4],
+    got 5
     """
 
     accel_sigma: float = 0.3
@@ -212,7 +213,7 @@ class TrackSet:
         return self.select(self.confirmed)
 
     def positions(self, t: float | None = None) -> FloatArray:
-        """Positions ``(J, 2)`` predicted at constant velocity to time ``t`` (default the scan's)."""
+        """Positions ``(J, 2)`` at constant velocity at time ``t`` (default the scan's)."""
         h = 0.0 if t is None else float(t) - self.time
         return self.mean[:, :2] + h * self.mean[:, 2:]
 
@@ -506,7 +507,8 @@ class MultiTargetTracker(TrackerBase):
         if live.sum() > 1:  # two confirmed tracks on one target: the younger goes
             b = np.flatnonzero(live)
             d2 = _pair_d2(mean[b, :2], cov[b, :2, :2], mean[b, :2], cov[b, :2, :2])
-            dist = np.hypot(mean[b, None, 0] - mean[None, b, 0], mean[b, None, 1] - mean[None, b, 1])
+            dist = np.hypot(mean[b, None, 0] - mean[None, b, 0],
+                            mean[b, None, 1] - mean[None, b, 1])
             same = (d2 <= self._exclusion) & (dist <= op.min_separation)
             older = np.tri(b.size, k=-1, dtype=bool)  # rows come in age order (ids ascending)
             dead[b[(same & older).any(axis=1)]] = True

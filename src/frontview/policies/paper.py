@@ -48,9 +48,9 @@ sleep : bool
     Released robots turn their camera off (the battery's ``sleep_power``);
     default False.
 
-``"paper:hysteresis_distance=0.3:group_hysteresis=0.2:group_patience=10:reserve=0.25:sleep=true"`` is the
-endurance setting measured in the benchmark suite (see ``frontview compare
---suite``).
+The endurance setting measured in the benchmark suite (``frontview compare
+--suite v1``) is ``hysteresis_distance=0.3, group_hysteresis=0.2,
+group_patience=10, reserve=0.25, sleep=true``.
 """
 
 from __future__ import annotations

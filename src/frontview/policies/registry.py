@@ -120,9 +120,8 @@ def parse_policy_spec(text: str) -> PolicyChoice:
 
     Examples
     --------
-    >>> parse_policy_spec("paper:assignment=energy:energy_weight=0.2").to_dict()
-    {'kind': 'paper', 'threshold': 0.5, 'assignment': 'energy', 'energy_weight': 0.2,
-     'hysteresis': 0.2}
+    >>> parse_policy_spec("paper:assignment=energy:energy_weight=0.2").label
+    'paper:assignment=energy:energy_weight=0.2'
     >>> parse_policy_spec("paper:assignment")
     Traceback (most recent call last):
     ...

@@ -307,7 +307,7 @@ class StaticPolicy:
         >>> ctx = PolicyContext(spec=ViewSpec(0.6, 0.12), robots=[[0, 0, 0], [3, 0, 0]],
         ...                     targets=[ConstantVelocity(start=(0, 0), velocity=(0.1, 0))],
         ...                     duration=10.0)
-        >>> StaticPolicy.from_context(ctx, StaticOptions()).positions.shape
+        >>> StaticPolicy.from_context(ctx, StaticOptions(layout="optimized")).positions.shape
         (2, 2)
         """
         if options.layout == "initial":

@@ -329,7 +329,7 @@ def _modernise(data: Mapping[str, Any], ctx: r.Context) -> dict[str, Any]:
         if kind == "perfect":
             if pose_keys or "detector" in data:
                 key = (pose_keys or ["detector"])[0]
-                raise ctx.key(key).fail(f"only used with localization: beacon")
+                raise ctx.key(key).fail("only used with localization: beacon")
             out["localizer"] = "perfect"
         else:
             pose = {"kind": "beacon", **{k: data[k] for k in pose_keys}}

@@ -21,8 +21,8 @@ from ..policies import Policy, PolicyContext
 from ..rng import Seed
 from ..sensors import make_sensor
 from ..sim.simulation import Simulation
-from ..sim.tracking_mode import TrackScoring
 from ..sim.trace import Trace
+from ..sim.tracking_mode import TrackScoring
 from .schema import PerceptionSpec, Scenario
 
 __all__ = ["build_policy", "build_simulation", "placement_clearance", "policy_context",
@@ -141,6 +141,7 @@ def build_simulation(scenario: Scenario, *, policy: Any = None) -> Simulation:
         camera=[rb.camera for rb in robots],
         bodies=[rb.body for rb in robots],
         threshold=scenario.policy.threshold,
+        faults=scenario.faults,
         meta={
             "name": scenario.name,
             "description": scenario.description,

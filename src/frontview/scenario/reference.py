@@ -1,22 +1,25 @@
-"""The scenario-file format as a JSON Schema and as a reference page, from the live dataclasses.
+"""The scenario-file format as a JSON Schema, from the live dataclasses.
 
 One walk over the parameter dataclasses the reader fills
-(:mod:`frontview.scenario.schema`, :mod:`frontview.scenario._world`) writes a
-JSON Schema (draft 2020-12) of the format: keys and their types from the
-fields' type hints (as the reader converts them), defaults from the fields,
-fields in a class's ``ANGLES`` as ``<field>_deg`` in degrees, descriptions and
-units from the numpydoc ``Parameters`` sections, the ``kind`` choices from the
-registries (controllers, target motion, bodies, policies and their
-``Options``). :func:`reference_rst` renders that schema as the documentation's
-reference page, so the page, the schema and the reader cannot drift apart
-unnoticed: the test suite validates every built-in scenario against the schema.
+(:mod:`frontview.scenario.schema`, :mod:`frontview.scenario._world`,
+:mod:`frontview.scenario._perception`) writes a JSON Schema (draft 2020-12)
+of the format: keys and their types from the fields' type hints (as the
+reader converts them), defaults from the fields, fields in a class's
+``ANGLES`` as ``<field>_deg`` in degrees, descriptions and units from the
+numpydoc ``Parameters`` sections, the ``kind`` choices from the registries
+(controllers, target motion, bodies, policies and their ``Options``,
+sensors, trackers, localizers). The documentation renders its scenario
+reference page from this schema (``docs/_ext/scenario_reference.py``), so the
+page, the schema and the reader cannot drift apart unnoticed: the test suite
+validates every built-in scenario against it and reads every documented key
+back through the reader.
 
-The schema is stricter than nothing and looser than the reader: it checks
-key names, types, required keys and choices (an editor completes and flags
-them); ranges, geometry and cross-field rules stay the reader's.
+The schema checks key names, types, required keys and choices (an editor
+completes and flags them); ranges, geometry and cross-field rules stay the
+reader's. Two annotations that validators ignore: ``x-unit`` (the unit of a
+value as written in files) and ``x-source`` (the class a mapping is read into).
 
-    python -m frontview.scenario.reference --schema > scenario.schema.json
-    python -m frontview.scenario.reference --rst    > scenario.rst
+    python -m frontview.scenario.reference > scenario.schema.json
 
 Examples
 --------
@@ -25,26 +28,34 @@ Examples
 'https://json-schema.org/draft/2020-12/schema'
 >>> schema["$defs"]["SimConfig"]["properties"]["dt"]["default"]
 0.02
->>> sorted(schema["$defs"]["UnicycleLimits"]["properties"])[:2]
-['max_accel', 'max_speed']
+>>> schema["$defs"]["RobotDefaults"]["properties"]["max_turn_rate_deg"]["x-unit"]
+'deg/s'
 """
 
 from __future__ import annotations
 
 import argparse
 import dataclasses
-import inspect
 import json
-import math
 import re
 import sys
-import textwrap
 import types
 import typing
 from collections.abc import Callable, Iterable, Mapping
 from typing import Any
 
-__all__ = ["main", "reference_rst", "scenario_schema"]
+from ._schema_text import (
+    in_degrees,
+    json_value,
+    params,
+    plain,
+    shown,
+    summary,
+    unit_of,
+    without_default,
+)
+
+__all__ = ["SOURCE", "UNIT", "main", "scenario_schema"]
 
 DRAFT = "https://json-schema.org/draft/2020-12/schema"
 UNIT = "x-unit"
@@ -54,144 +65,6 @@ SOURCE = "x-source"
 
 _POINT = {"type": "array", "items": {"type": "number"}, "minItems": 2, "maxItems": 2}
 _NULL = {"type": "null"}
-
-
-# --- numpydoc sections ---------------------------------------------------------------------
-
-
-def doc_sections(doc: str | None) -> dict[str, dict[str, tuple[str, str]]]:
-    """``{section title: {name: (type, description)}}`` of a numpydoc docstring.
-
-    Only the name-list sections (``Parameters``, ``Attributes``, ``Options`` ...)
-    are useful here; ``a, b : float`` gives both names the same entry.
-
-    Examples
-    --------
-    >>> doc_sections('''Summary.
-    ...
-    ... Parameters
-    ... ----------
-    ... a, b : float
-    ...     Lengths, m.
-    ... ''')["Parameters"]["b"]
-    ('float', 'Lengths, m.')
-    """
-    lines = inspect.cleandoc(doc or "").splitlines()
-    out: dict[str, dict[str, tuple[str, str]]] = {}
-    section: dict[str, tuple[str, str]] | None = None
-    names: list[str] = []
-    kind = ""
-    body: list[str] = []
-
-    def flush() -> None:
-        if section is not None and names:
-            text = " ".join(" ".join(body).split())
-            for name in names:
-                section[name] = (kind, text)
-
-    i = 0
-    while i < len(lines):
-        line = lines[i]
-        nxt = lines[i + 1] if i + 1 < len(lines) else ""
-        if line.strip() and re.fullmatch(r"-{3,}", nxt.strip()) and not line.startswith(" "):
-            flush()
-            names, body = [], []
-            section = out.setdefault(line.strip(), {})
-            i += 2
-            continue
-        if section is not None and line and not line.startswith(" "):
-            flush()
-            head, _, kind = line.partition(" : ")
-            names = [n.strip() for n in head.split(",") if n.strip().isidentifier()]
-            kind, body = kind.strip(), []
-        elif section is not None and line.startswith(" "):
-            body.append(line.strip())
-        i += 1
-    flush()
-    return out
-
-
-def _params(*owners: Any) -> dict[str, tuple[str, str]]:
-    """Name -> (type, description) from the docstrings of ``owners``, first mention wins."""
-    out: dict[str, tuple[str, str]] = {}
-    for owner in owners:
-        doc = owner if isinstance(owner, str) else inspect.getdoc(owner)
-        for title, entries in doc_sections(doc).items():
-            if title in ("Parameters", "Attributes", "Options", "Other Parameters"):
-                for name, entry in entries.items():
-                    out.setdefault(name, entry)
-    return out
-
-
-def _summary(cls: Any) -> str:
-    doc = inspect.getdoc(cls) or ""
-    return " ".join(doc.split("\n\n")[0].split())
-
-
-# --- units and degrees ---------------------------------------------------------------------
-
-_UNIT = re.compile(
-    r"(?<![\w/^.'])(rad/s\^2|rad/s|m/s\^2|m/s|J/m|J/rad|1/s|1/m\^2|1/m|radians|rad|metres|meters|"
-    r"[Ss]econds|Celsius|per second|J|W|m|s)(?![\w/^])")
-_UNIT_NAMES = {"radians": "rad", "metres": "m", "meters": "m", "seconds": "s", "Seconds": "s",
-               "Celsius": "°C", "per second": "1/s"}
-_TO_DEGREES = ((r"\brad/s\^2\b", "deg/s^2"), (r"\brad/s\b", "deg/s"), (r"\bradians\b", "degrees"),
-               (r"\brad\b", "deg"), (r"2 ?\*? ?pi\b", "360"), (r"\bpi/2\b", "90"),
-               (r"\bpi\b", "180"))
-
-
-def _unit(description: str, degrees: bool) -> str:
-    match = _UNIT.search(description)
-    unit = "" if match is None else _UNIT_NAMES.get(match[1], match[1])
-    if degrees:
-        return unit.replace("rad", "deg") if unit.startswith("rad") else "deg"
-    return unit
-
-
-def _in_degrees(text: str) -> str:
-    for pattern, new in _TO_DEGREES:
-        text = re.sub(pattern, new, text)
-    return text
-
-
-def _plain(text: str) -> str:
-    """Docstring markup to plain text for JSON (``:class:`~a.B``` -> ``B``)."""
-    text = re.sub(r":\w+:`(~?)([^`<]*?)(?:\s*<[^>]*>)?`",
-                  lambda m: m[2].split(".")[-1] if m[1] else m[2], text)
-    text = text.replace("``", "").replace("`", "")
-    for python, yaml in (("None", "null"), ("True", "true"), ("False", "false")):
-        text = re.sub(rf"\b{python}\b", yaml, text)
-    return text
-
-
-def _rst(text: str) -> str:
-    """Plain text safe in a reStructuredText paragraph."""
-    text = text.replace("\\", "\\\\")
-    for char in "*|`":
-        text = text.replace(char, "\\" + char)
-    return re.sub(r"(\w)_(?=\W|$)", r"\1\\_", text)
-
-
-def _json_value(value: Any, degrees: bool) -> Any:
-    """A field default as written in files, or ``dataclasses.MISSING`` if JSON has none."""
-    if isinstance(value, bool) or value is None or isinstance(value, (str, int)):
-        return value
-    if isinstance(value, float):
-        if not math.isfinite(value):
-            return dataclasses.MISSING
-        return round(math.degrees(value), 6) if degrees else value
-    if isinstance(value, tuple):
-        items = [_json_value(v, degrees) for v in value]
-        return dataclasses.MISSING if dataclasses.MISSING in items else items
-    return dataclasses.MISSING
-
-
-def _shown(value: Any, degrees: bool) -> str:
-    """A default for the reference table (``inf`` too)."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return "inf" if value > 0 else str(value)
-    shown = _json_value(value, degrees)
-    return "" if shown is dataclasses.MISSING else json.dumps(shown)
 
 
 # --- types ---------------------------------------------------------------------------------
@@ -210,6 +83,7 @@ def _type_schema(tp: Any, doc_type: str = "") -> dict[str, Any]:
     origin, args = typing.get_origin(tp), typing.get_args(tp)
     if origin in (typing.Union, types.UnionType):
         rest = [a for a in args if a is not type(None)]
+        base: dict[str, Any]
         if float in rest:  # float | FloatArray: a number in files (one value for every robot)
             base = {"type": "number"}
         elif len(rest) == 1:
@@ -236,7 +110,7 @@ def _type_schema(tp: Any, doc_type: str = "") -> dict[str, Any]:
         return {"type": "array", "prefixItems": [_type_schema(a) for a in args],
                 "minItems": len(args), "maxItems": len(args), "items": False}
     if dataclasses.is_dataclass(tp):
-        return {"$ref": f"#/$defs/{tp.__name__}"}
+        return {"$ref": f"#/$defs/{getattr(tp, '__name__', '')}"}
     return {}
 
 
@@ -257,13 +131,13 @@ class _Walk:
         """File key -> schema of the init fields of dataclass ``cls``."""
         hints = typing.get_type_hints(cls)
         angle_set = set(getattr(cls, "ANGLES", ()) if angles is None else angles)
-        params = _params(cls, *docs)
+        entries = params(cls, *docs)
         out: dict[str, dict[str, Any]] = {}
         for f in dataclasses.fields(cls):
             if not f.init or f.name in set(exclude) or f.name.startswith("_"):
                 continue
             degrees = f.name in angle_set
-            doc_type, text = params.get(f.name, ("", ""))
+            doc_type, text = entries.get(f.name, ("", ""))
             tp = hints[f.name]
             union = typing.get_origin(tp) in (typing.Union, types.UnionType)
             if dataclasses.is_dataclass(tp) or (union and any(
@@ -280,12 +154,12 @@ class _Walk:
 
     def dataclass(self, cls: Any, *, name: str | None = None, extra: Mapping[str, Any] = {},
                   exclude: Iterable[str] = (), angles: Iterable[str] | None = None,
-                  docs: Iterable[Any] = (), summary: str | None = None) -> dict[str, Any]:
+                  docs: Iterable[Any] = (), description: str | None = None) -> dict[str, Any]:
         """A ``$defs`` entry for dataclass ``cls`` (unknown keys rejected); its ``$ref``."""
         def build() -> dict[str, Any]:
             props = {**extra, **self.fields(cls, exclude=exclude, angles=angles, docs=docs)}
             required = [k for k, v in props.items() if v.pop("x-required", False)]
-            return _object(props, required, summary or _summary(cls),
+            return _object(props, required, description or summary(cls),
                            f"{cls.__module__}.{cls.__qualname__}")
         return self.ref(name or cls.__name__, build)
 
@@ -296,7 +170,7 @@ class _Walk:
         branches = []
         for kind in names:
             cls = options(registry[kind])
-            kind_prop = {"const": kind, "description": _plain(_summary(registry[kind]))}
+            kind_prop = {"const": kind, "description": plain(summary(registry[kind]))}
             ref = self.dataclass(cls, extra={"kind": kind_prop}, docs=docs(registry[kind]))
             self.defs[ref["$ref"].rsplit("/", 1)[1]].setdefault("required", []).insert(0, "kind")
             branches.append({"if": {"properties": {"kind": {"const": kind}}, "required": ["kind"]},
@@ -308,21 +182,23 @@ class _Walk:
 def _annotate(prop: dict[str, Any], f: dataclasses.Field[Any], text: str,
               degrees: bool) -> dict[str, Any]:
     prop = dict(prop)
-    if degrees:
-        text = _in_degrees(text)
-    if text:
-        prop["description"] = _plain(text)
-    unit = "m" if _is_position(prop) else _unit(text, degrees)
-    if unit:
-        prop[UNIT] = unit
+    unit = "m" if _is_position(prop) else unit_of(text, degrees)
     if f.default is not dataclasses.MISSING:
-        value = _json_value(f.default, degrees)
+        value = json_value(f.default, degrees)
         if value is not dataclasses.MISSING:
             prop["default"] = value
         elif isinstance(f.default, float):
-            prop["x-default"] = _shown(f.default, degrees)
+            prop["x-default"] = shown(f.default, degrees)
+        if prop.get("default") is not None or "x-default" in prop:
+            text = without_default(text)
     elif f.default_factory is dataclasses.MISSING:
         prop["x-required"] = True
+    if degrees:
+        text = in_degrees(text)
+    if text:
+        prop["description"] = plain(text)
+    if unit:
+        prop[UNIT] = unit
     return prop
 
 
@@ -342,7 +218,7 @@ def _object(props: dict[str, Any], required: list[str], description: str = "",
             source: str = "") -> dict[str, Any]:
     out: dict[str, Any] = {"type": "object"}
     if description:
-        out["description"] = _plain(description)
+        out["description"] = plain(description)
     if source:
         out[SOURCE] = source
     out["properties"] = props
@@ -387,7 +263,7 @@ def scenario_schema() -> dict[str, Any]:
     from . import schema as s
 
     w = _Walk()
-    scenario_docs = _params(s.Scenario)
+    scenario_docs = params(s.Scenario)
     w.dataclass(SimConfig)
     w.dataclass(ViewSpec, angles=s.VIEW_ANGLES)
     body_keys = {
@@ -396,16 +272,16 @@ def scenario_schema() -> dict[str, Any]:
         "battery": w.dataclass(Battery),
         "camera": w.dataclass(PanCamera),
     }
-    robot_doc = _params(s.RobotSpec)
+    robot_doc = params(s.RobotSpec)
     pose: dict[str, Any] = {}
     for key in s.ROBOT_POSE_KEYS:
         name = key.removesuffix("_deg")
         degrees = key != name
-        doc_type, text = robot_doc.get(name, ("", ""))
-        text = _in_degrees(text) if degrees else text
-        schema = _POINT if name == "position" else {"type": "number"}
+        _, text = robot_doc.get(name, ("", ""))
+        text = in_degrees(text) if degrees else text
+        value: dict[str, Any] = _POINT if name == "position" else {"type": "number"}
         default = {"heading": 0.0}.get(name)
-        pose[key] = _key(schema, _plain(text), unit=_unit(text, degrees), default=default,
+        pose[key] = _key(value, plain(text), unit=unit_of(text, degrees), default=default,
                          has_default=name == "heading")
     limits = w.fields(UnicycleLimits)
     for prop in limits.values():
@@ -416,8 +292,8 @@ def scenario_schema() -> dict[str, Any]:
     w.defs["Robot"] = _object(
         {**pose, **limits, **body_keys}, ["position"], "One robot: its start pose, and any "
         "robot_defaults key for this robot alone.", "frontview.scenario.schema.RobotSpec")
-    w.defs["Controller"] = {**w.by_kind(CONTROLLERS), "description": _plain(
-        _summary(Controller))}
+    w.defs["Controller"] = {**w.by_kind(CONTROLLERS), "description": plain(
+        summary(Controller))}
     w.defs["Target"] = {**w.by_kind(MOTION_MODELS), "description": "A target and its "
                         "registered motion model (kind)."}
     policy_kinds = w.by_kind(POLICIES, options=lambda c: c.Options,
@@ -427,7 +303,7 @@ def scenario_schema() -> dict[str, Any]:
                         "if": {"type": "string"}, "then": {"enum": sorted(POLICIES)},
                         "else": policy_kinds}
     idle = w.fields(IdlePolicy)
-    w.defs["IdlePolicy"] = {"description": _plain(_summary(IdlePolicy)),
+    w.defs["IdlePolicy"] = {"description": plain(summary(IdlePolicy)),
                             "if": {"type": "string"}, "then": {"enum": list(IDLE_POLICIES)},
                             "else": _object(idle, [], "", "frontview.config.IdlePolicy")}
     _world_defs(w)
@@ -460,7 +336,7 @@ def scenario_schema() -> dict[str, Any]:
             schema = {"type": "string"}
         if key in nullable:
             schema = {"anyOf": [schema, _NULL]}
-        props[key] = {**schema, "description": _plain(text)}
+        props[key] = {**schema, "description": plain(text)}
     props["description"]["default"] = ""
     out = {
         "$schema": DRAFT,
@@ -509,9 +385,9 @@ def _world_defs(w: _Walk) -> None:
                       "(a name may be both an entrance and an exit).", unit="m"),
     }
     w.defs["Region"] = _object({k: region[k] for k in keys if k in region}, ["boundary"],
-                               _summary(Region), "frontview.world.Region")
+                               summary(Region), "frontview.world.Region")
     w.dataclass(navigation.NavigationParams, exclude=("max_speed", "dt"),
-                summary=_summary(navigation.NavigationParams) + " max_speed and dt come from "
+                description=summary(navigation.NavigationParams) + " max_speed and dt come from "
                 "the robots and the sim.")
     w.dataclass(Visitor)
     arrival = w.fields(ArrivalProcess)
@@ -526,7 +402,7 @@ def _world_defs(w: _Walk) -> None:
     allowed = getattr(_world, "_ARRIVAL_KEYS", tuple(arrival))
     required = [k for k, v in arrival.items() if v.pop("x-required", False)]
     w.defs["ArrivalProcess"] = _object({k: v for k, v in arrival.items() if k in allowed},
-                                       required, _summary(ArrivalProcess),
+                                       required, summary(ArrivalProcess),
                                        "frontview.targets.visitors.ArrivalProcess")
     traffic = w.fields(Traffic)
     traffic["visitors"] = {**traffic["visitors"], "description": "Explicit walkers."}
@@ -534,7 +410,7 @@ def _world_defs(w: _Walk) -> None:
                            "of walkers."}
     allowed = getattr(_world, "_TRAFFIC_KEYS", tuple(traffic))
     w.defs["Traffic"] = {**_object({k: v for k, v in traffic.items() if k in allowed}, [],
-                                   _summary(Traffic), "frontview.targets.visitors.Traffic"),
+                                   summary(Traffic), "frontview.targets.visitors.Traffic"),
                          "anyOf": [{"required": ["visitors"]}, {"required": ["arrivals"]}]}
 
 
@@ -544,7 +420,7 @@ def _stage(w: _Walk, name: str, kinds: Mapping[str, tuple[Any, dict[str, Any]]],
     branches = []
     for kind, (cls, props) in kinds.items():
         ref_name = f"{name}:{kind}"
-        kind_prop = {"const": kind, "description": _plain(_summary(cls)) if cls else ""}
+        kind_prop = {"const": kind, "description": plain(summary(cls)) if cls else ""}
         w.defs[ref_name] = _object({"kind": kind_prop, **props}, ["kind"], "",
                                    f"{cls.__module__}.{cls.__qualname__}" if cls else "")
         branches.append({"if": {"properties": {"kind": {"const": kind}}, "required": ["kind"]},
@@ -567,7 +443,7 @@ def _perception_def(w: _Walk) -> None:
     from ..sensors.base import SENSORS
 
     keys = tuple(getattr(p, "PERCEPTION_KEYS", ()))
-    spec_doc = _params(getattr(p, "PerceptionSpec", None) or "")
+    spec_doc = params(getattr(p, "PerceptionSpec", None) or "")
     loc_fields = w.fields(LocalizerParams)
     for prop in loc_fields.values():
         prop.pop("x-required", None)
@@ -594,10 +470,10 @@ def _perception_def(w: _Walk) -> None:
     beacon_pose = {"beacons": _key({"type": "array", "items": _POINT, "minItems": 1},
                                    "Beacon positions; default (preset estimated): the corners "
                                    "of the scene, 1 m out.", unit="m"),
-                   **{k: {**w.dataclass(c), "description": _plain(_summary(c))}
+                   **{k: {**w.dataclass(c), "description": plain(summary(c))}
                       for k, c in parts.items()},
                    **{k: loc_fields[k] for k in pose_numbers if k in loc_fields}}
-    detector = {"anyOf": [w.dataclass(FaultDetector), _NULL], "description": _plain(
+    detector = {"anyOf": [w.dataclass(FaultDetector), _NULL], "description": plain(
         loc_fields.get("detector", {}).get("description", "Residual tests; null: plain "
                                            "eq. (6)."))}
     beacon_loc = {"detector": detector,
@@ -632,7 +508,7 @@ def _perception_def(w: _Walk) -> None:
             "c": _key({"type": "number", "exclusiveMinimum": 0}, "GOSPA cut-off.", unit="m",
                       default=1.0, has_default=True),
             "p": _key({"type": "number", "minimum": 1}, "GOSPA order.", default=1.0,
-                      has_default=True)}, []), "description": _plain(
+                      has_default=True)}, []), "description": plain(
             spec_doc.get("scoring", ("", "GOSPA's cut-off and order."))[1])},
     }
     props = {k: known[k]() if k in known else {"description": "See "
@@ -643,188 +519,16 @@ def _perception_def(w: _Walk) -> None:
                       "(see frontview.scenario._perception)."}
     body = _object(props, [], "", "frontview.scenario._perception.PerceptionSpec")
     w.defs["Perception"] = {
-        "description": _plain(_summary(p)) + " A preset name, or a mapping.",
+        "description": plain(summary(p)) + " A preset name, or a mapping.",
         "if": {"type": "string"}, "then": {"enum": ["perfect", "estimated"]}, "else": body}
 
 
-# --- the reference page --------------------------------------------------------------------
-
-
-def _label(name: str) -> str:
-    return f"scenario-{name.lower().replace('_', '-')}"
-
-
-def _describe(schema: Mapping[str, Any]) -> str:
-    """A short RST type of a schema ("number", "[x, y]", "list of :ref:`Robot`")."""
-    if "$ref" in schema:
-        name = schema["$ref"].rsplit("/", 1)[1]
-        return f":ref:`{name} <{_label(name)}>`"
-    if "const" in schema:
-        return f"``{schema['const']}``"
-    if "enum" in schema:
-        return "one of " + ", ".join(f"``{v}``" for v in schema["enum"])
-    if "anyOf" in schema:
-        parts = [_describe(s) for s in schema["anyOf"]]
-        return " or ".join(dict.fromkeys(p for p in parts if p))
-    kind = schema.get("type")
-    if kind == "array":
-        if schema == _POINT or (schema.get("minItems") == 2 and schema.get("maxItems") == 2
-                                and schema.get("items") == {"type": "number"}):
-            return "[x, y]"
-        if "prefixItems" in schema:
-            return "[" + ", ".join(_describe(s) for s in schema["prefixItems"]) + "]"
-        items = schema.get("items", {})
-        if items == _POINT:
-            return "list of [x, y]"
-        if items.get("type") == "number":
-            return f"list of {schema.get('minItems', '')} numbers".replace("of  ", "of ")
-        return f"list of {_describe(items)}"
-    if kind == "object":
-        if "properties" not in schema:
-            return f"mapping of names to {_describe(schema.get('additionalProperties', {}))}"
-        return "mapping: " + ", ".join(f"``{k}``" for k in schema["properties"])
-    if kind == "null":
-        return "null"
-    return {"number": "number", "integer": "integer", "boolean": "true or false",
-            "string": "string"}.get(str(kind), "")
-
-
-def _default(prop: Mapping[str, Any], required: bool) -> str:
-    if required:
-        return "**required**"
-    if "default" in prop:
-        return f"``{json.dumps(prop['default'])}``"
-    if "x-default" in prop:
-        return f"``{prop['x-default']}``"
-    return ""
-
-
-def _table(props: Mapping[str, Any], required: Iterable[str]) -> list[str]:
-    need = set(required)
-    out = [".. list-table::", "   :header-rows: 1", "   :widths: 18 22 8 12 40",
-           "   :class: scenario-keys", "", "   * - key", "     - type", "     - unit",
-           "     - default", "     - description"]
-    for key, prop in props.items():
-        cells = [f"``{key}``", _describe(prop), prop.get(UNIT, ""),
-                 _default(prop, key in need), _rst(prop.get("description", ""))]
-        if key == "kind" and "const" in prop:
-            cells[3] = "**required**"
-        out.append(f"   * - {cells[0]}")
-        out.extend(f"     - {c}" if c else "     -" for c in cells[1:])
-    return [*out, ""]
-
-
-def _uses(schema: Mapping[str, Any]) -> dict[str, list[str]]:
-    """``$defs`` name -> key paths where it is used (``robots[].battery``)."""
-    out: dict[str, list[str]] = {}
-    seen: set[tuple[str, str]] = set()
-
-    def visit(node: Any, path: str) -> None:
-        if isinstance(node, dict):
-            if "$ref" in node:
-                name = node["$ref"].rsplit("/", 1)[1]
-                if (name, path) not in seen:
-                    seen.add((name, path))
-                    out.setdefault(name, []).append(path)
-                    visit(schema["$defs"][name], path)
-            for key, value in node.items():
-                if key == "properties":
-                    for k, v in value.items():
-                        visit(v, f"{path}.{k}" if path else k)
-                elif key == "items":
-                    visit(value, f"{path}[]")
-                elif key in ("anyOf", "allOf", "then", "else", "prefixItems"):
-                    visit(value, path)
-        elif isinstance(node, list):
-            for item in node:
-                visit(item, path)
-
-    visit({k: v for k, v in schema.items() if k != "$defs"}, "")
-    return out
-
-
-def reference_rst(schema: Mapping[str, Any] | None = None) -> str:
-    """The scenario-file reference page (reStructuredText) rendered from :func:`scenario_schema`.
-
-    Every key with its type, unit, default and description; one section per
-    mapping type, titled by the class it is read into and naming where in a
-    file it is used.
-    """
-    schema = scenario_schema() if schema is None else schema
-    uses = _uses(schema)
-    out = ["Top-level keys", "--------------", "", _rst(schema["description"]), "",
-           *_table(schema["properties"], schema.get("required", ())),
-           "Either ``targets`` or ``traffic`` must be given; ``navigation``, ``traffic`` and "
-           "``idle`` need a ``world``.", ""]
-    for name in sorted(schema["$defs"], key=lambda n: list(uses).index(n) if n in uses
-                       else len(uses)):
-        node = schema["$defs"][name]
-        where = ", ".join(f"``{p}``" for p in uses.get(name, []))
-        out += [f".. _{_label(name)}:", "", name, "-" * len(name), ""]
-        if node.get("description"):
-            out += [_rst(node["description"]), ""]
-        source = node.get(SOURCE) or next((b.get(SOURCE) for b in node.get("anyOf", [])
-                                           if isinstance(b, dict) and b.get(SOURCE)), "")
-        facts = []
-        if where:
-            facts.append(f"Used at {where}.")
-        if source:
-            facts.append(f"Read into :class:`{_public(source)}`.")
-        if facts:
-            out += [" ".join(facts), ""]
-        obj = node if "properties" in node else next(
-            (b for b in node.get("anyOf", []) if isinstance(b, dict) and "properties" in b), None)
-        if "allOf" in node and "properties" in node and "kind" in node["properties"] and all(
-                "if" in b for b in node["allOf"]):
-            kinds = [b["then"] for b in node["allOf"]]
-            out += ["A mapping with ``kind`` and that kind's keys: " + ", ".join(
-                _describe(k) for k in kinds) + ".", ""]
-            continue
-        if "anyOf" in node and obj is None:
-            parts = [_describe(b) for b in node["anyOf"]]
-            out += ["One of: " + "; ".join(parts) + ".", ""]
-            for branch in node["anyOf"]:
-                if "allOf" in branch:
-                    out += ["With a mapping, ``kind`` chooses the options: " + ", ".join(
-                        _describe(b["then"]) for b in branch["allOf"]) + ".", ""]
-            continue
-        if obj is not None:
-            if obj is not node:
-                out += ["A name (" + _describe(node["anyOf"][0]) + ") or a mapping:", ""]
-            out += _table(obj["properties"], obj.get("required", ()))
-    return "\n".join(out).rstrip() + "\n"
-
-
-_PUBLIC = {"frontview.config.sim": "frontview.config", "frontview.config.idle": "frontview.config",
-           "frontview.dynamics.unicycle": "frontview.dynamics",
-           "frontview.dynamics.battery": "frontview.dynamics",
-           "frontview.bodies.camera": "frontview.bodies",
-           "frontview.world.navigation": "frontview.world", "frontview.world.region":
-           "frontview.world", "frontview.targets.visitors": "frontview.targets"}
-
-
-def _public(path: str) -> str:
-    """``frontview.config.sim.SimConfig`` -> the public ``frontview.config.SimConfig``."""
-    module, _, name = path.rpartition(".")
-    if module in _PUBLIC:
-        return f"{_PUBLIC[module]}.{name}"
-    package = module.rpartition(".")[0]
-    parent = sys.modules.get(package)
-    if parent is not None and name in getattr(parent, "__all__", ()):
-        return f"{package}.{name}"
-    return path
-
-
 def main(argv: list[str] | None = None) -> int:
-    """``python -m frontview.scenario.reference [--schema | --rst]``: print one of them."""
+    """``python -m frontview.scenario.reference``: print the JSON Schema."""
     parser = argparse.ArgumentParser(prog="python -m frontview.scenario.reference",
-                                     description=textwrap.dedent(__doc__ or "").split("\n")[0])
-    group = parser.add_mutually_exclusive_group()
-    group.add_argument("--schema", action="store_true", help="the JSON Schema (default)")
-    group.add_argument("--rst", action="store_true", help="the reference page")
-    args = parser.parse_args(argv)
-    sys.stdout.write(reference_rst() if args.rst else json.dumps(scenario_schema(), indent=2)
-                     + "\n")
+                                     description="Print the JSON Schema of scenario files.")
+    parser.parse_args(argv)
+    sys.stdout.write(json.dumps(scenario_schema(), indent=2) + "\n")
     return 0
 
 

@@ -81,7 +81,7 @@ from typing import Any
 
 from .._validate import MAX_COORDINATE
 from ..bodies import BODIES, PanCamera
-from ..config import IdlePolicy, SimConfig
+from ..config import FaultEvent, FaultPlan, IdlePolicy, SimConfig
 from ..controllers.base import Controller
 from ..controllers.registry import CONTROLLERS
 from ..dynamics.battery import Battery
@@ -103,7 +103,7 @@ __all__ = ["PerceptionSpec", "RobotSpec", "Scenario", "parse_scenario"]
 
 TOP_KEYS = (
     "name", "description", "seed", "sim", "view", "controller",
-    "robot_defaults", "robots", "targets", "policy", *WORLD_KEYS, "perception",
+    "robot_defaults", "robots", "targets", "policy", *WORLD_KEYS, "perception", "faults",
 )
 ROBOT_POSE_KEYS = ("position", "heading_deg", "pan_deg")
 _BODY_KEYS = ("battery", "camera", "body")
@@ -193,6 +193,7 @@ class Scenario:
     traffic: Traffic | None = None
     idle: IdlePolicy | None = None
     perception: PerceptionSpec | None = None
+    faults: FaultPlan | None = None
 
     def __repr__(self) -> str:
         return (
@@ -296,6 +297,23 @@ def _robots(data: Mapping[str, Any], ctx: r.Context) -> tuple[RobotSpec, ...]:
     return tuple(robots)
 
 
+def _faults(data: Any, ctx: r.Context, n_robots: int) -> FaultPlan | None:
+    """The ``faults`` section: ``events`` (a list of FaultEvent mappings), ``breakdown_rate``
+    and ``notice_after``."""
+    if data is None:
+        return None
+    data = r.mapping(data, ctx)
+    values = r.read_fields(FaultPlan, data, ctx, exclude=("events",), extra=("events",))
+    events = []
+    ec = ctx.key("events")
+    for i, item in enumerate(r.sequence(data.get("events", []), ec)):
+        event = r.read_dataclass(FaultEvent, item, ec.item(i))
+        if event.robot >= n_robots:
+            raise ec.item(i).key("robot").error(f"a robot index in [0, {n_robots})", event.robot)
+        events.append(event)
+    return r.construct(FaultPlan, {**values, "events": tuple(events)}, data, ctx)
+
+
 def parse_scenario(data: Any, *, file: str, source: str | None = None,
                    default_name: str = "scenario") -> Scenario:
     """Validate a loaded YAML document into a :class:`Scenario`.
@@ -359,6 +377,7 @@ def _parse(data: Any, *, file: str, source: str | None, default_name: str) -> Sc
         name=name, description=description.strip(), source=source or file, seed=seed,
         sim=sim, view=view, policy=_policy(data.get("policy"), ctx.key("policy")),
         controller=controller, robots=robots, targets=targets, **world,
+        faults=_faults(data.get("faults"), ctx.key("faults"), len(robots)),
         perception=parse_perception(data.get("perception"), ctx.key("perception"),
                                     robots=robots, targets=targets, world=world["world"],
                                     view=view, sim=sim),

@@ -3,9 +3,10 @@
 * :func:`predicted_goals`: the paper places each camera for the targets'
   current poses, so a robot that needs ``tau`` seconds to get there arrives
   behind a moving group. With ``predict`` the group is placed for its poses
-  ``tau`` later, ``tau`` the robot's travel time (two fixed-point steps of
-  ``|goal(tau) - robot| / speed``, at most ``lead_max``), the velocity the
-  difference of the last two estimates over ``plan_dt``.
+  ``tau`` later, ``tau`` the robot's intercept time (the least root of
+  ``|goal + v tau - robot| = speed tau`` for the goal moving with the group's
+  mean velocity ``v``, at most ``lead_max``), the velocity the difference of
+  the last two estimates over ``plan_dt``.
 * :class:`TieredRule`: step 3 with a battery reserve. Each robot's used battery
   share, in tiers of ``reserve``, costs ``reserve_distance`` metres per tier
   above the freshest free robot; matched greedily like the paper's rule. Work
@@ -119,6 +120,21 @@ def check_memory_options(planner: Any) -> None:
                                 f"got {v!r}")
 
 
+def _intercept(offset: FloatArray, vel: FloatArray, speed: FloatArray) -> FloatArray:
+    """Least ``tau >= 0`` with ``|offset + vel tau| = speed tau`` (inf when the goal outruns)."""
+    a = (vel**2).sum(axis=1) - speed**2
+    b = 2.0 * (offset * vel).sum(axis=1)
+    c = (offset**2).sum(axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        disc = np.sqrt(np.maximum(b * b - 4.0 * a * c, 0.0))
+        roots = np.stack([(-b - disc) / (2.0 * a), (-b + disc) / (2.0 * a)], axis=1)
+        linear = np.where(b < 0, -c / b, np.inf)  # a == 0: as fast as the goal
+    roots = np.where(roots >= 0, roots, np.inf)
+    ok = (b * b - 4.0 * a * c) >= 0
+    tau = np.where(ok, roots.min(axis=1), np.inf)
+    return np.where(np.abs(a) < 1e-12, linear, np.where(c == 0, 0.0, tau))
+
+
 def predicted_goals(
     planner: Any, grouping: Grouping, assignment: IntArray, robots: FloatArray,
     targets: FloatArray, previous_targets: Any,
@@ -144,12 +160,9 @@ def predicted_goals(
                     axis=1) / sizes[:, None]
     served = assignment >= 0
     speed = _per_robot(planner.robot_speed, robots.shape[0], "robot_speed")
-    tau = np.zeros(g)
     rob = robots[np.maximum(assignment, 0), :2]
     spd = speed[np.maximum(assignment, 0)]
-    for _ in range(2):  # intercept time: |goal + v tau - robot| = speed tau, by fixed point
-        ahead = goals + gvel * tau[:, None] - rob
-        tau = np.minimum(np.hypot(ahead[:, 0], ahead[:, 1]) / spd, float(planner.lead_max))
+    tau = np.minimum(_intercept(goals - rob, gvel, spd), float(planner.lead_max))
     tau = np.where(served, tau, 0.0)
     moving = served & (np.hypot(gvel[:, 0], gvel[:, 1]) * tau > 1e-9)
     if not moving.any():

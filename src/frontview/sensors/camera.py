@@ -105,7 +105,8 @@ class CameraSensor(SensorBase):
         non_negative("CameraSensor", "clutter_rate", self.clutter_rate)
         if self.clutter_rate > 0 and self.max_range is None:
             raise ParameterError(
-                f"CameraSensor.clutter_rate must be 0 without a max_range, got {self.clutter_rate!r}")
+                "CameraSensor.clutter_rate must be 0 without a max_range, got "
+                f"{self.clutter_rate!r}")
         if self.period is not None:
             positive("CameraSensor", "period", self.period)
         fixed = np.asarray(self.fixed, dtype=np.float64).reshape(-1, 3) if len(self.fixed) else (

@@ -2,9 +2,14 @@
 
 Every planning period ``dT`` (``plan_dt``):
 
-1. the estimator turns the true target poses into estimates (perfect by
-   default; :mod:`frontview.perception`), and the localizer the true robot
-   poses into the robots' beliefs (every ``dt``);
+1. the sensors (:mod:`frontview.sensors`), the only readers of the truth,
+   turn it into measurements: a pose sensor's odometry and beacon ranges every
+   ``dt``, which the localizer turns into the robots' beliefs, and a target
+   sensor's camera scans (at the actual pans), which a tracker turns into
+   confirmed tracks (:mod:`frontview.sim.tracking_mode`). From there on only
+   measurements and beliefs are used: the policy, the controllers, the pan
+   servo and the navigator never see a true pose. Perfect perception (the
+   default, the paper's assumption) hands the truth over as the estimate;
 2. -3. the team policy (:mod:`frontview.policies`) groups the targets, places
    one camera per group (eq. 4) and assigns robots; released robots get no goal;
 4. robots drive to their goals at the finer step ``dt``: in the open plane
@@ -13,7 +18,8 @@ Every planning period ``dT`` (``plan_dt``):
    a velocity reference that each body tracks within its limits, and a
    unicycle's actual step is checked against the navigator's step-safety
    half-planes (:func:`frontview.world.step_is_safe`); each pan camera turns
-   towards the centroid of the targets its robot observes.
+   towards the centroid of the targets (tracks) its robot observes, from
+   where the robot believes it is.
 
 Outside code acts between steps: :meth:`Simulation.step` (one period) and
 :meth:`Simulation.advance` (``n`` steps ``dt``) take goal or command
@@ -45,7 +51,7 @@ import numpy as np
 
 from .._validate import FloatArray, as_matrix
 from ..bodies import BODIES, PanCamera
-from ..config import IdlePolicy, SimConfig
+from ..config import FaultPlan, IdlePolicy, SimConfig
 from ..controllers.base import Controller
 from ..controllers.pan import aim_points, pan_step
 from ..dynamics.battery import Battery, energy_draw
@@ -60,6 +66,7 @@ from ..targets.base import MotionModel
 from ..targets.visitors import Traffic
 from ..world.navigation import NavigationParams
 from ..world.region import Region
+from .faults import FaultMasks, FaultSchedule
 from .perception_hooks import (
     Localizer,
     believed_state,
@@ -156,6 +163,10 @@ class Simulation:
     threshold : float, optional
         The evaluation that counts as a good view in the trace; default the
         policy's ``threshold`` attribute, else 0.5.
+    faults : FaultPlan, optional
+        Breakdowns, camera failures, blind cameras and localization drift
+        (:mod:`frontview.config.faults`): applied to the truth, and told to the
+        policy only as the team could observe them (:mod:`frontview.sim.faults`).
     meta : dict, optional
         Extra JSON-able entries for :attr:`Trace.meta` (e.g. the scenario name).
 
@@ -214,6 +225,7 @@ class Simulation:
         traffic: Traffic | None = None,
         idle: IdlePolicy | None = None,
         threshold: float | None = None,
+        faults: FaultPlan | None = None,
         meta: dict[str, Any] | None = None,
     ) -> None:
         for name, value, kind in (("spec", spec, ViewSpec), ("controller", controller, Controller),
@@ -283,6 +295,9 @@ class Simulation:
         self.threshold = float(threshold if threshold is not None
                                else default_thr if isinstance(default_thr, (int, float))
                                else 0.5)
+        if faults is not None and not isinstance(faults, FaultPlan):
+            raise ParameterTypeError(f"faults must be a FaultPlan or None, got {faults!r}")
+        self.faults = faults
         self.meta = dict(meta or {})
         self.timing: dict[str, float] = {}
         self._started = False
@@ -309,6 +324,11 @@ class Simulation:
         target_rng, self._estimate_rng = rng.spawn(2)
         # a third child: the first two (and so every existing seed's run) stay as they were
         (self._localize_rng,) = rng.spawn(1)
+        self._schedule = None
+        if self.faults is not None:  # a fourth child: the others' streams stay as they were
+            (fault_rng,) = rng.spawn(1)
+            self._schedule = FaultSchedule(self.faults, self.n_robots, cfg.duration, fault_rng)
+        self._masks: FaultMasks | None = None
         reset_state(self.estimator, self.localizer, self.pose_sensor)
         if self.tracking is not None:
             self.tracking.reset(self.n_robots)
@@ -565,6 +585,8 @@ class Simulation:
             self._goal_override = self._command_override = None
         t = float(self._times[i])
         state = self._state
+        if self._schedule is not None:
+            self._masks = self._schedule.masks(t)
         # perfect localization is the truth: skip the call and the copies (the hot loop)
         if self._perfect_poses:
             self._believed = state[:, :3]
@@ -576,6 +598,9 @@ class Simulation:
         else:  # an old-style localizer reads the truth itself
             self._believed = np.asarray(
                 self.localizer.update(t, state[:, :3], self._localize_rng), dtype=np.float64)
+        if self._masks is not None and self._masks.drift.any():
+            self._believed = np.array(self._believed, dtype=np.float64, copy=True)
+            self._believed[:, :2] += self._masks.drift
         self._sensed = i
         tracking = self.tracking
         if tracking is not None and i % tracking.scan_every == 0:
@@ -583,7 +608,8 @@ class Simulation:
                 self._believed[:, :2], self._believed[:, 2] + (self._pan - state[:, 2])])
             tracking.scan(t, self._paths[i], np.column_stack([state[:, :2], self._pan]),
                           self._alive.copy(), self._estimate_rng, bel_cams, self._pose_cov)
-        if i % self.config.steps_per_plan:
+        if i % self.config.steps_per_plan and not (
+                tracking is not None and tracking.first_tracks()):
             return
         tic = time.perf_counter()
         if tracking is not None:
@@ -594,11 +620,17 @@ class Simulation:
         self.recorder.plan(t)
         self._plan_s += time.perf_counter() - tic
 
+    def _plan_mask(self) -> np.ndarray:
+        """The robots the team counts on: live batteries, less the faults it knows of."""
+        if self._masks is None:
+            return self._alive
+        return self._alive & ~self._masks.unavailable
+
     def _plan_targets(self, i: int, t: float) -> None:
         """Plan on the estimates of the present targets (perfect, or an old-style estimator)."""
         state = self._state
         tgt, present = self._paths[i], self._present_at[i]
-        alive, k = self._alive, self._paths.shape[1]
+        alive, k = self._plan_mask(), self._paths.shape[1]
         feed_observers(self.estimator, state, self._pan, self._believed, alive, tgt[present],
                        self.world)
         # the estimator and the policy see only the targets present in S
@@ -621,7 +653,7 @@ class Simulation:
 
     def _plan_tracks(self, t: float, tracking: TrackingLoop) -> None:
         """Plan on the confirmed tracks (K_est of them): measurements and beliefs only."""
-        alive = self._alive
+        alive = self._plan_mask()
         seen_now, conf = tracking.plan_inputs(t)
         # hysteresis compares targets by index: only valid for the same tracks in the same order
         previous = self._plan if tracking.same_tracks(conf) else None
@@ -646,12 +678,14 @@ class Simulation:
         tic = time.perf_counter()
         state, alive, m = self._state, self._alive, self.n_robots
         tgt, present, observer = self._paths[i], self._present_at[i], self._observer
+        # who can see: a live battery, and no broken, failed or blinded camera
+        looking = alive if self._masks is None else alive & ~self._masks.dark
         tracking = self.tracking
         t = float(self._times[i])
         if tracking is None:
             # a robot with an empty battery observes nothing, whatever the plan said,
             # and nobody observes a target that has left
-            seen = np.where(observer >= 0, alive[np.maximum(observer, 0)], False) & present
+            seen = np.where(observer >= 0, looking[np.maximum(observer, 0)], False) & present
             obs = np.where(seen, observer, -1)
             aims = aim_points(tgt, obs, m)
         else:  # the pan servo aims at the robot's tracks (beliefs only)
@@ -667,7 +701,7 @@ class Simulation:
                 est = self._last_estimate
             else:  # scoring: the truth against the tracks (see tracking_mode)
                 observer, ids, gospa, est = tracking.score(t, tgt)
-                seen = np.where(observer >= 0, alive[np.maximum(observer, 0)], False) & present
+                seen = np.where(observer >= 0, looking[np.maximum(observer, 0)], False) & present
                 obs = np.where(seen, observer, -1)
                 self._observer = obs
                 self._last_estimate = est
@@ -688,6 +722,8 @@ class Simulation:
 
     def _move(self, dt: float) -> None:
         state, alive, goals = self._state, self._alive, self._goals
+        if self._masks is not None and self._masks.broken.any():
+            alive = alive & ~self._masks.broken  # a broken robot halts where it is
         over = self._command_override
         if self._driver is None:
             command = self.team.to_goals(
@@ -704,7 +740,7 @@ class Simulation:
         self._state = new
         draw = energy_draw(moved, turned, dt, self.battery, asleep=self._asleep(goals))
         capacity = self.battery.capacity
-        self._energy = np.minimum(self._energy + np.where(alive, draw, 0.0), capacity)
+        self._energy = np.minimum(self._energy + np.where(self._alive, draw, 0.0), capacity)
         self._distance = self._distance + moved
         self._alive = self._energy < capacity
         if self.config.goal_motion == "extrapolate":
@@ -760,6 +796,8 @@ class Simulation:
                 "scan_every": self.tracking.scan_every,
                 "gospa": self.tracking.scoring.to_dict(),
             }
+        if self._schedule is not None and self.faults is not None:
+            meta["faults"] = {**self.faults.to_dict(), "events": self._schedule.to_list()}
         if self._driver is not None:
             # the world is the trace's typed field, not a meta entry
             meta.update({k: v for k, v in self._driver.meta().items() if k != "world"})

@@ -16,7 +16,10 @@ Sensing and tracking (:meth:`TrackingLoop.scan`)
 Deciding (:meth:`TrackingLoop.plan_inputs`, :meth:`TrackingLoop.planned`, :meth:`TrackingLoop.aims`)
     At a planning step the policy gets the K_est confirmed tracks ``(K_est, 3)``
     (predicted ``lead_time`` ahead), whose number may differ from the truth's;
-    its ``observer()`` says which robot watches each track. Between plans each
+    its ``observer()`` says which robot watches each track. When the plan in
+    force watches no track (at the start, or once every target has left), the
+    first scan with a confirmed track brings a plan at once, between planning
+    steps (:meth:`TrackingLoop.first_tracks`). Between plans each
     pan camera aims at the centroid of its robot's tracks, predicted at
     constant velocity to the current step. A track that dies is no longer
     aimed at; one confirmed after the plan waits for the next plan.
@@ -150,6 +153,15 @@ class TrackingLoop:
         conf = self.tracks.confirmed_tracks()
         return conf.poses(t + self.lead_time), conf
 
+    def first_tracks(self) -> bool:
+        """Whether the plan in force watches no track and the tracker now has confirmed ones.
+
+        Then the simulator plans at once, between planning steps: with no
+        target known there was nothing to plan, so the team starts as soon as
+        it knows one (at the start of a run, or after every target had left).
+        """
+        return self.plan_ids.size == 0 and bool(self.tracks.confirmed.any())
+
     def same_tracks(self, conf: TrackSet) -> bool:
         """Whether ``conf`` holds the tracks of the plan in force, in order (for hysteresis)."""
         return bool(np.array_equal(conf.ids, self.plan_ids))
@@ -174,7 +186,7 @@ class TrackingLoop:
         return pos, robot
 
     def aims(self, t: float, alive: np.ndarray) -> FloatArray:
-        """Aim point of each robot ``(M, 2)``: the centroid of its live tracks at ``t`` (NaN: none)."""
+        """Aim point of each robot ``(M, 2)``: its live tracks' centroid at ``t`` (NaN: none)."""
         pos, robot = self._current(t)
         ok = robot >= 0
         ok[ok] = alive[robot[ok]]

@@ -5,9 +5,12 @@ node (:class:`LeaderNode`) and by every standby inside a robot node: it keeps
 the latest pose, battery and word from each robot, the target estimates and
 the last plan it saw, and at a planning step runs the scenario's registered
 policy on them (estimate -> group -> place -> assign), exactly as
-:class:`frontview.sim.Simulation` does in one process. A robot not heard from
-for ``robot_timeout`` is dropped from the plan (unavailable), so its targets
-go to others.
+:class:`frontview.sim.Simulation` does in one process. A robot that has gone
+silent is dropped from the plan (unavailable), so its targets go to others:
+in lock-step when a wait for its pose times out (``step_timeout`` of wall
+time without a word from it), in real time when it has not been heard from
+for ``robot_timeout``. The leader answers queries for its latest plan
+(``leader/last_plan``) from robots that missed it.
 
 Leadership: the leader publishes a heartbeat every ``heartbeat_period`` and
 its plan every ``dT``, both with its ``term``. A standby that has heard no
@@ -101,13 +104,19 @@ class PlanningCore:
     ----------
     scenario : Scenario
     robot_timeout : float
-        Simulated seconds of silence after which a robot is dropped.
+        Real time: simulated seconds of silence after which a robot is dropped.
+    lockstep : bool
+        Lock-step: a robot is dropped when a wait for it times out
+        (:attr:`silent`), whatever simulated time says (it may only be behind).
     """
 
-    def __init__(self, scenario: Scenario, *, robot_timeout: float) -> None:
+    def __init__(self, scenario: Scenario, *, robot_timeout: float,
+                 lockstep: bool = True) -> None:
         self.scenario = scenario
         self.policy = build_policy(scenario)
         self.robot_timeout = float(robot_timeout)
+        self.lockstep = bool(lockstep)
+        self.silent: set[int] = set()  # robots a lock-step wait gave up on
         m = len(scenario.robots)
         self.m = m
         self.believed = np.array([rb.pose for rb in scenario.robots], dtype=np.float64)
@@ -135,6 +144,7 @@ class PlanningCore:
         sender_robot = _robot_of(message.sender)
         if sender_robot is not None and 0 <= sender_robot < self.m:
             self.heard[sender_robot] = max(self.heard[sender_robot], message.t)
+            self.silent.discard(sender_robot)
         if isinstance(message, Pose) and 0 <= message.robot < self.m:
             if message.step >= self.pose_step[message.robot]:
                 self.believed[message.robot] = message.pose
@@ -156,7 +166,11 @@ class PlanningCore:
                 self.driver.hold[ok] = hold[ok]
 
     def available(self, t: float) -> np.ndarray:
-        """The robots that can be planned for at ``t``: battery left and heard lately."""
+        """The robots that can be planned for at ``t``: battery left and not silent."""
+        if self.lockstep:
+            out = self.alive.copy()
+            out[list(self.silent)] = False
+            return out
         return self.alive & (t - self.heard <= self.robot_timeout + 1e-9)
 
     def plan(self, step: int, t: float, *, term: int) -> PlanMessage:
@@ -265,7 +279,8 @@ class LeaderNode(NodeRuntime):
         super().__init__("leader", transport, keys, dt=scenario.sim.dt,
                          realtime=self.options.realtime, faults=faults)
         self.scenario, self.log = scenario, log
-        self.core = PlanningCore(scenario, robot_timeout=self.options.robot_timeout)
+        self.core = PlanningCore(scenario, robot_timeout=self.options.robot_timeout,
+                                 lockstep=not self.options.realtime)
         self.role = LeaderRole(0, leading=True)
         self.succession = self.options.succession(len(scenario.robots))
         self.clock: Clock | None = None
@@ -360,7 +375,7 @@ def wait_for_inputs(node: NodeRuntime, core: PlanningCore, i: int, t: float, *,
     Returns the robots given up on (silent for ``step_timeout``).
     """
     expected = [r for r in range(core.m) if r != skip and core.alive[r]
-                and t - core.heard[r] <= core.robot_timeout + 1e-9]
+                and r not in core.silent]
 
     def pending() -> set[str]:
         out = {f"robot/{r}" for r in expected
@@ -370,4 +385,6 @@ def wait_for_inputs(node: NodeRuntime, core: PlanningCore, i: int, t: float, *,
             out.add("world")
         return out
 
-    return node.wait_for(pending, node.options.step_timeout)  # type: ignore[attr-defined]
+    gone = node.wait_for(pending, node.options.step_timeout)  # type: ignore[attr-defined]
+    core.silent |= {int(name.split("/")[1]) for name in gone if name.startswith("robot/")}
+    return gone

@@ -40,8 +40,9 @@ class TeamOptions:
         Simulated seconds between a leader's heartbeats and a robot's poses
         (which are its heartbeats); default 0.05.
     robot_timeout : float
-        Simulated seconds without a word from a robot after which a leader
-        drops it from the plan; default 0.3.
+        In real time, simulated seconds without a word from a robot after
+        which a leader drops it from the plan; default 0.3. (In lock-step a
+        robot is dropped when a leader's wait for it times out, ``step_timeout``.)
     leader_timeout : float or None
         Simulated seconds without a word from the leader after which the first
         standby takes over (the next one waits one ``dT`` more, and so on);

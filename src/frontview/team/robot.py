@@ -264,8 +264,8 @@ class RobotNode(NodeRuntime):
         self.standby = self.robot in self.succession
         rank = self.succession.index(self.robot) if self.standby else 0
         self.rank = rank
-        self.core = PlanningCore(scenario, robot_timeout=self.options.robot_timeout) \
-            if self.standby else None
+        self.core = PlanningCore(scenario, robot_timeout=self.options.robot_timeout,
+                                 lockstep=not self.options.realtime) if self.standby else None
         leads_now = not self.options.leader and self.standby and rank == 0
         self.role = LeaderRole(1 + rank, leading=leads_now)
         self.senses: dict[int, Sense] = {}

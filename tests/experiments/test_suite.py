@@ -1,0 +1,41 @@
+"""The versioned benchmark suite and ``frontview compare --suite``."""
+
+from __future__ import annotations
+
+import pytest
+
+from frontview.cli import main
+from frontview.errors import ParameterError
+from frontview.experiments.suite import SUITES, pareto_front, suite_members
+
+
+def test_suite_v1_is_frozen_and_valid():
+    names = [m.name for m in SUITES["v1"]]
+    assert names == ["open-few-slow", "open-few-fast", "open-crowded", "world-few",
+                     "world-crowded", "battery-open"]
+    for member in SUITES["v1"]:
+        member.config()
+    battery = [m for m in SUITES["v1"] if "battery" in m.tags]
+    assert battery and all(m.seeds >= 20 for m in battery)
+
+
+def test_pareto_front_and_member_errors():
+    assert pareto_front([0.8, 0.8, 0.7], [2.0, 3.0, 1.0]) == [True, False, True]
+    with pytest.raises(ParameterError, match="suite 'v1' has no member 'nope'"):
+        suite_members("v1", only=["nope"])
+
+
+def test_compare_suite_writes_the_report(tmp_path, capsys):
+    out = tmp_path / "suite"
+    code = main(["compare", "--suite", "v1", "--members", "open-few-slow", "--seeds", "2",
+                 "--policies", "paper,nearest", "--jobs", "1", "--progress", "never",
+                 "--out", str(out)])
+    assert code == 0
+    text = (out / "suite.md").read_text()
+    assert "## open-few-slow" in text and "Paired differences" in text and "Pareto" in text
+    assert "pareto_cameras" in (out / "suite.csv").read_text().splitlines()[0]
+
+
+def test_compare_needs_a_scenario_or_a_suite(capsys):
+    assert main(["compare", "--policies", "paper"]) != 0
+    assert "give a SCENARIO or --suite NAME, not both or neither" in capsys.readouterr().err

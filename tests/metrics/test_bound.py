@@ -1,0 +1,79 @@
+"""The reference bound, efficiency and churn of metrics.json (frontview.metrics.bound)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from frontview import ViewSpec, evaluate
+from frontview.metrics import compute_metrics
+from frontview.metrics.bound import churn, efficiency, reference_bound
+from frontview.sim.trace import _example_trace
+
+SPEC = ViewSpec(2.0, 0.4)
+
+
+def _trace(targets, observer, *, t=None, plan_times=None):
+    targets = np.asarray(targets, dtype=float)
+    observer = np.asarray(observer, dtype=np.int64)
+    n, k = observer.shape
+    t = np.arange(n) * 0.5 if t is None else np.asarray(t, dtype=float)
+    return dataclasses.replace(
+        _example_trace(), t=t, robots=np.zeros((n, 2, 4)), targets=targets,
+        goals=np.zeros((n, 2, 2)), observer=observer, camera_eval=np.ones((n, 2)),
+        target_eval=np.full((n, k), 0.5), single_camera_best=None, single_camera_goal=None,
+        energy=np.zeros((n, 2)), distance=np.zeros((n, 2)), available=np.ones((n, 2), bool),
+        plan_times=t if plan_times is None else np.asarray(plan_times, dtype=float),
+        active=np.ones((n, k), bool), robots_estimated=np.zeros((n, 2, 3)),
+        targets_estimated=targets, spec=SPEC)
+
+
+def _grid_optimum(group):
+    """Brute force: the best eq. (5) point of a group on a 2 mm grid (independent of placement)."""
+    xs = np.arange(-1.0, 3.0, 0.002)
+    ys = np.arange(0.5, 3.5, 0.002)
+    gx, gy = np.meshgrid(xs, ys)
+    pts = np.stack([gx.ravel(), gy.ravel()], axis=1)
+    score = np.prod([evaluate(pts, np.broadcast_to(p, (pts.shape[0], 3)), SPEC) for p in group],
+                    axis=0)
+    return pts[np.argmax(score)]
+
+
+def test_bound_scores_each_target_at_its_groups_optimum():
+    # targets 0 and 1 share robot 0, target 2 is unobserved (counts 0)
+    tgt = [[0.0, 0.0, np.pi / 2], [1.0, 0.0, np.pi / 2], [9.0, 9.0, 0.0]]
+    trace = _trace([tgt], [[0, 0, -1]])
+    goal = _grid_optimum(tgt[:2])
+    want = (float(evaluate(goal, tgt[0], SPEC)) + float(evaluate(goal, tgt[1], SPEC))) / 3
+    assert reference_bound(trace) == pytest.approx(want, abs=2e-3)
+
+
+def test_bound_uses_planning_samples_only_and_efficiency_divides():
+    tgt = [[[0.0, 0.0, np.pi / 2]]] * 3
+    trace = _trace(tgt, [[0], [-1], [0]], t=[0.0, 0.25, 0.5], plan_times=[0.0, 0.5])
+    assert reference_bound(trace) == pytest.approx(1.0)
+    m = compute_metrics(trace)
+    assert m.bound == pytest.approx(1.0)
+    assert m.efficiency == pytest.approx(m.mean_evaluation)
+    assert efficiency(0.5, None) is None and efficiency(0.5, 0.0) is None
+
+
+def test_churn_counts_handoffs_and_camera_changes_per_target_minute():
+    tgt = np.zeros((4, 2, 3))
+    tgt[..., 2] = np.pi / 2
+    # target 0: robot 0 -> 1 (a handoff); target 1: robot 1, then shares robot 1 -> cameras 2, 1
+    observer = [[0, 1], [1, 1], [1, 1], [1, 1]]
+    moves = churn(_trace(tgt, observer, t=[0.0, 30.0, 60.0, 90.0]))
+    assert moves.target_minutes == pytest.approx(3.0)  # two targets, 1.5 min each
+    assert moves.handoffs_per_target_minute == pytest.approx(1 / 3)
+    assert moves.camera_changes_per_target_minute == pytest.approx(1 / 3)
+    metrics = compute_metrics(_trace(tgt, observer, t=[0.0, 30.0, 60.0, 90.0]))
+    assert metrics.handoffs_per_target_minute == pytest.approx(1 / 3)
+
+
+def test_bound_of_a_trace_without_planning_steps_is_none():
+    trace = _trace([[[0.0, 0.0, 0.0]]], [[0]], plan_times=[])
+    assert reference_bound(trace) is None
+    assert compute_metrics(trace).efficiency is None
