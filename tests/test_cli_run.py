@@ -10,7 +10,6 @@ import pytest
 import yaml
 
 from frontview.cli import main
-from frontview.commands import run as run_cmd
 from frontview.sim import Trace
 
 SMALL = {

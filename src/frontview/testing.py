@@ -8,7 +8,8 @@ implementation.
 * :func:`check_policy`: a team policy (``plan(...) -> Plan``);
 * :func:`check_body`: a robot body (:class:`frontview.bodies.RobotBody`);
 * :func:`check_controller`: a tracking law (:class:`frontview.controllers.Controller`);
-* :func:`check_estimator`: a target estimator (``estimate(t, targets, rng)``);
+* :func:`check_tracker`: a multi-target tracker (``update(scan, views) -> TrackSet``);
+* :func:`check_estimator`: an old-style target estimator (``estimate(t, targets, rng)``);
 * :func:`check_localizer`: a robot localizer (``update(t, poses, rng)``).
 
 >>> from frontview.bodies import DiscBody
@@ -28,7 +29,7 @@ from .errors import FrontviewError
 from .evaluation import ViewSpec
 
 __all__ = ["ConformanceError", "check_body", "check_controller", "check_estimator",
-           "check_localizer", "check_policy"]
+           "check_localizer", "check_policy", "check_tracker"]
 
 _SPEC = ViewSpec(0.6, 0.12)
 
@@ -181,6 +182,61 @@ def check_estimator(make: Callable[[], Any]) -> None:
         _require(np.array_equal(redo, first[0], equal_nan=True), "reset() did not start afresh")
     none = np.asarray(make().estimate(0.0, np.zeros((0, 3)), np.random.default_rng(0)))
     _require(none.shape == (0, 3), f"K = 0 must give (0, 3), got {none.shape}")
+
+
+def check_tracker(make: Callable[[], Any]) -> None:
+    """Check a multi-target tracker; ``make()`` returns a fresh one.
+
+    Feeds one camera at the origin (looking along +x, all-round, 10 m reach)
+    two still targets, then silence. Checks: ``update`` returns a track set
+    with ``ids``, ``confirmed`` and ``positions()``; both targets get
+    confirmed tracks within 10 scans, within 0.1 m of the truth, with
+    distinct identities that stay the same while the targets are seen; with
+    the targets gone (and in view) every track dies within 5 s; the same
+    scans give the same tracks; ``reset`` starts afresh.
+    """
+    from .sensors import CameraScan, Viewpoints
+
+    views = Viewpoints(np.zeros((1, 3)), np.zeros((1, 3, 3)), np.array([True]))
+    truth = np.array([[2.0, 0.5], [3.0, -1.0]])
+
+    def scan(t: float, pts: np.ndarray) -> Any:
+        n = len(pts)
+        return CameraScan(t, pts, np.full(n, np.nan), np.full(n, 0.02), 0.1,
+                          np.zeros(n, dtype=np.int64), 1, fov=None, max_range=10.0)
+
+    def run(trk: Any) -> list[Any]:
+        rng = np.random.default_rng(0)
+        out = []
+        for i in range(60):
+            pts = truth + rng.normal(0.0, 0.02, truth.shape) if i < 10 else np.zeros((0, 2))
+            out.append(trk.update(scan(0.1 * i, pts), views))
+        return out
+
+    trk = make()
+    first = run(trk)
+    for name in ("ids", "confirmed"):
+        _require(hasattr(first[0], name), f"update() must return a track set with .{name}")
+    seen = first[9]
+    conf = np.asarray(seen.confirmed, dtype=bool)
+    _require(conf.sum() == 2, f"two seen targets must give two confirmed tracks, got {conf.sum()}")
+    pos = np.asarray(seen.positions())[conf]
+    err = np.hypot(*(pos[:, None, :] - truth[None]).transpose(2, 0, 1)).min(axis=0)
+    _require(np.all(err < 0.1), f"tracks must lie within 0.1 m of the targets, got {err}")
+    ids = np.asarray(seen.ids)[conf]
+    _require(len(set(ids.tolist())) == 2, "two targets must have distinct identities")
+    early = first[5]
+    early_ids = set(np.asarray(early.ids)[np.asarray(early.confirmed, dtype=bool)].tolist())
+    _require(early_ids <= set(ids.tolist()), "identities changed while the targets were seen")
+    _require(len(first[-1].ids) == 0, "tracks of targets gone (in view) must die within 5 s")
+    again = run(make())
+    _require(all(np.array_equal(np.asarray(a.ids), np.asarray(b.ids))
+                 for a, b in zip(first, again, strict=True)), "the same scans gave other tracks")
+    if callable(getattr(trk, "reset", None)):
+        trk.reset()
+        redo = run(trk)
+        _require(np.array_equal(np.asarray(redo[9].ids), np.asarray(seen.ids)),
+                 "reset() did not start afresh")
 
 
 def check_localizer(make: Callable[[], Any]) -> None:

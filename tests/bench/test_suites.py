@@ -90,14 +90,33 @@ def test_sim_rows(rows):
     assert isinstance(growth["meets_target"], bool)
 
 
+def test_pipeline_rows(rows):
+    scen = [r for r in rows["pipeline"] if r["kind"] == "scenario"]
+    assert {(r["scenario"], r["perception"]) for r in scen} == {
+        (s, p) for s in ("crowded", "office", "atrium") for p in ("perfect", "estimated")}
+    for r in scen:
+        _positive(r, "plan_s", "navigate_s", "record_s", "median_ms", "real_time_factor",
+                  "reference_plan_ms", "reference_real_time_factor")
+        if r["perception"] == "estimated":
+            _positive(r, "sense_s", "estimate_s")
+    kinds = {r["kind"]: r for r in rows["pipeline"]}
+    assert (kinds["world_crowd"]["K"], kinds["world_crowd"]["M"]) == (100, 200)
+    _positive(kinds["world_crowd"], "robot_steps_per_s", "navigate_s")
+    assert (kinds["dense_crowd"]["K"], kinds["dense_crowd"]["M"]) == (500, 1000)
+    for kind in ("world_crowd_plan", "dense_crowd"):
+        _positive(kinds[kind], "median_ms", "reference_ms")
+        assert isinstance(kinds[kind]["meets_target"], bool)
+
+
 def test_table_and_targets_summary(rows):
     everything = [r for suite_rows in rows.values() for r in suite_rows]
     table = format_table(everything)
     for name in SUITES:
         assert f"{name}: " in table
     summary = targets_summary(everything)
-    # one line per target of issue 7: planning (2 scenes x 2 policies), evaluation, sim, memory
-    assert summary.count(": met") + summary.count(": NOT met") == 7
+    # one line per target of issue 7: planning (2 scenes x 2 policies), evaluation, sim, memory;
+    # and of issue 19 (pipeline): crowded, world crowd plan and simulation, dense crowd
+    assert summary.count(": met") + summary.count(": NOT met") == 7 + 4
 
 
 def test_cli_json_out_and_unknown_suite(tmp_path, capsys, monkeypatch, rows):

@@ -8,7 +8,7 @@ import pytest
 from frontview import ViewSpec
 from frontview.bodies import BODIES, UnicycleBody
 from frontview.controllers import CONTROLLERS, TrackingController
-from frontview.perception import LOCALIZERS, TARGET_ESTIMATORS, PerfectTargets
+from frontview.perception import LOCALIZERS, TARGET_ESTIMATORS, TRACKERS, PerfectTargets
 from frontview.policies import POLICIES, NearestPolicy, PolicyContext
 from frontview.targets import ConstantVelocity
 from frontview.testing import (
@@ -18,6 +18,7 @@ from frontview.testing import (
     check_estimator,
     check_localizer,
     check_policy,
+    check_tracker,
 )
 
 CONTEXT = PolicyContext(spec=ViewSpec(0.6, 0.12), robots=[[0, 0, 0], [2, 0, 1], [0, 2, -1],
@@ -45,6 +46,25 @@ def test_every_controller_conforms(name):
 @pytest.mark.parametrize("name", sorted(TARGET_ESTIMATORS))
 def test_every_target_estimator_conforms(name):
     check_estimator(TARGET_ESTIMATORS[name])
+
+
+@pytest.mark.parametrize("name", sorted(TRACKERS))
+def test_every_tracker_conforms(name):
+    check_tracker(TRACKERS[name])
+
+
+class _Forgetful:
+    """Confirms nothing: a 'tracker' that drops every detection."""
+
+    def update(self, scan, views):
+        from frontview.perception import TrackSet
+
+        return TrackSet.empty(scan.time)
+
+
+def test_a_tracker_that_confirms_nothing_fails():
+    with pytest.raises(ConformanceError, match="two confirmed tracks"):
+        check_tracker(_Forgetful)
 
 
 @pytest.mark.parametrize("name", sorted(LOCALIZERS))

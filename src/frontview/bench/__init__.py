@@ -34,6 +34,7 @@ SUITES: dict[str, str] = {
     "navigation": "navigation",
     "localization": "localization",
     "env": "env",
+    "pipeline": "pipeline",
 }
 
 

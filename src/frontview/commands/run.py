@@ -17,11 +17,10 @@ import dataclasses
 import os
 import signal
 import sys
-import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, TextIO
+from typing import Any
 
 from .._io import staged_folder, write_json
 from ..metrics import Metrics, compute_metrics, with_reference

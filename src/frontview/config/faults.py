@@ -65,7 +65,7 @@ class FaultEvent:
     >>> FaultEvent(kind="breakdown", robot=0, at=2.0, until=5.0)
     Traceback (most recent call last):
     ...
-    frontview.errors.ParameterError: FaultEvent.until must be None for a breakdown (it is for good), got 5.0
+    frontview.errors.ParameterError: FaultEvent.until must be None for a breakdown ... got 5.0
     """
 
     #: fields given in degrees (``<name>_deg``) in scenario files

@@ -40,7 +40,8 @@ is present at every sample and nothing changes.
     Handoffs, and the summed changes of the number of cameras used between
     planning steps, per target per minute of presence
     (:func:`frontview.metrics.bound.churn`).
-``gospa_mean``, ``identity_switches``, ``identity_switches_per_target``, ``track_purity``, ``time_to_track_mean``, ``time_to_track_share``, ``tracks_confirmed_mean``
+``gospa_mean``, ``identity_switches``, ``identity_switches_per_target``, ``track_purity``,
+``time_to_track_mean``, ``time_to_track_share``, ``tracks_confirmed_mean``
     With a tracker (None without one): mean GOSPA, identity switches (in all
     and per target that appeared), track purity, the mean time from a
     target's entry to its first confirmed track (over the targets that got

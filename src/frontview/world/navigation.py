@@ -165,6 +165,7 @@ class Navigator:
         self._held = np.zeros(0, dtype=int)
         self._detour = np.zeros(0, dtype=int)
         self.n_replans = 0
+        self._flat: tuple[FloatArray, np.ndarray, np.ndarray] | None = None
 
     def __repr__(self) -> str:
         return f"Navigator(n_robots={len(self.goals)}, roadmap={self.roadmap!r})"
@@ -184,6 +185,7 @@ class Navigator:
         if len(self.goals) != m:
             self.goals = g.copy()
             self.paths = [p[i][None].copy() for i in range(m)]
+            self._flat = None
             self.index = np.zeros(m, dtype=int)
             self.velocities = np.zeros((m, 2))
             self._held = np.zeros(m, dtype=int)
@@ -201,6 +203,7 @@ class Navigator:
         for i, path in zip(which, paths, strict=True):
             self.paths[i] = path.waypoints if path.found else p[i][None].copy()
             self.index[i] = 0
+        self._flat = None
         self.n_replans += len(which)
 
     def _clear(self, p: FloatArray, q: FloatArray) -> np.ndarray:
@@ -232,12 +235,12 @@ class Navigator:
         if not np.all(np.isfinite(vmax) & (vmax > 0)):
             raise PlanningError(f"max_speed must be finite and > 0, got {vmax.tolist()!r}")
         self._advance(p)
-        target = np.array([self.paths[i][self.index[i]] for i in range(m)])
+        target = self._waypoints(self.index)
         hidden = ~self._clear(p, target)
         if hidden.any():  # pushed out of sight of the path: plan again from here
             self._plan(p, np.flatnonzero(hidden))
             self._advance(p)
-            target = np.array([self.paths[i][self.index[i]] for i in range(m)])
+            target = self._waypoints(self.index)
         vp = preferred_velocities(p, target, vmax, dt=prm.dt)
         # right-hand rule against deadlocks: a robot that wants to move but has been
         # held still for a while sidesteps to its right for a while
@@ -259,10 +262,9 @@ class Navigator:
 
     def _advance(self, p: FloatArray) -> None:
         """Move each robot's waypoint index past reached waypoints and to the farthest clear one."""
-        m = len(p)
-        last = np.array([len(w) - 1 for w in self.paths])
+        last = self._padded()[2]
         for _ in range(_LOOKAHEAD):
-            target = np.array([self.paths[i][self.index[i]] for i in range(m)])
+            target = self._waypoints(self.index)
             at = (np.hypot(*(p - target).T) <= self.params.goal_tolerance) & (self.index < last)
             if not at.any():
                 break
@@ -272,9 +274,28 @@ class Navigator:
             cand = np.flatnonzero(nxt > self.index)
             if not len(cand):
                 break
-            q = np.array([self.paths[i][nxt[i]] for i in cand])
+            q = self._waypoints(nxt[cand], cand)
             ok = self._clear(p[cand], q)
             self.index[cand[ok]] = nxt[cand[ok]]
+
+    def _padded(self) -> tuple[FloatArray, np.ndarray, np.ndarray]:
+        """Every path's waypoints in one array, each path's offset into it and last index.
+
+        Rebuilt only after paths change (``_plan``), so that the per-step gathers
+        are array indexing rather than a Python loop over robots.
+        """
+        if self._flat is None:
+            lengths = np.array([len(w) for w in self.paths], dtype=np.intp)
+            offsets = np.concatenate([[0], np.cumsum(lengths)[:-1]]).astype(np.intp)
+            flat = np.concatenate(self.paths) if self.paths else np.zeros((0, 2))
+            self._flat = (flat, offsets, lengths - 1)
+        return self._flat
+
+    def _waypoints(self, index: np.ndarray, robots: np.ndarray | None = None) -> FloatArray:
+        """Waypoint ``index[j]`` of robot ``robots[j]`` (default: of every robot), (n, 2)."""
+        flat, offsets, _ = self._padded()
+        start = offsets if robots is None else offsets[robots]
+        return flat[start + index]
 
     def arrived(self, positions: Any) -> np.ndarray:
         """Whether each robot is within ``goal_tolerance`` of its path's end (goal, or nearest
