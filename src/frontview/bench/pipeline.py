@@ -48,8 +48,8 @@ from ._timing import interleaved_medians
 
 SCENARIOS = ("crowded", "office", "atrium")
 PHASES = ("sense", "estimate", "plan", "navigate", "record", "other")
-DENSE = {"K": 500, "M": 1000, "side": 90.0}
-WORLD_CROWD = {"K": 100, "M": 200, "obstacles": 20, "arena": 40.0}
+DENSE: dict[str, Any] = {"K": 500, "M": 1000, "side": 90.0}
+WORLD_CROWD: dict[str, Any] = {"K": 100, "M": 200, "obstacles": 20, "arena": 40.0}
 SPEC = ViewSpec(2.0, 0.4)
 TARGET_CROWDED_MS = 10.0
 TARGET_WORLD_CROWD_MS = 25.0
