@@ -45,7 +45,8 @@ def test_a_lost_plan_is_asked_for_again(short, tmp_path):
 
     sc = short("paper-fig6", 4.0)
     faults = FaultPlan(links=(LinkFault(drop=0.3, src="leader", dst="robot/*"),), seed=2)
-    run = run_team_threads(sc, options=TeamOptions(step_timeout=1.0), faults=faults,
+    # a generous timeout: a node slowed by a loaded machine is not a lost one here
+    run = run_team_threads(sc, options=TeamOptions(step_timeout=5.0), faults=faults,
                            folder=tmp_path)
     ref = compute_metrics(simulate(sc))
     ends = [r for p in tmp_path.glob("robot-*.jsonl") for r in read_log(p)

@@ -67,6 +67,7 @@ from ..targets.visitors import Traffic
 from ..world.navigation import NavigationParams
 from ..world.region import Region
 from .faults import FaultMasks, FaultSchedule
+from .goal_motion import goal_velocities
 from .perception_hooks import (
     Localizer,
     believed_state,
@@ -757,20 +758,7 @@ class Simulation:
 
     def _goal_velocities(self, estimate: FloatArray, last: FloatArray | None) -> FloatArray:
         """Mean velocity of each robot's targets over the last ``dT`` (0 at the first plan)."""
-        m, observer, goals = self.n_robots, self._observer, self._goals
-        if last is None or last.shape != estimate.shape:
-            return np.zeros((m, 2))
-        vel = (estimate[:, :2] - last[:, :2]) / self.config.plan_dt
-        vel[np.isnan(vel)] = 0.0  # a target that entered or left since the last plan
-        seen = observer >= 0
-        idx = observer[seen]
-        count = np.maximum(np.bincount(idx, minlength=m), 1)
-        out = np.stack([
-            np.bincount(idx, weights=vel[seen, 0], minlength=m) / count,
-            np.bincount(idx, weights=vel[seen, 1], minlength=m) / count,
-        ], axis=1)
-        out[np.isnan(goals[:, 0])] = 0.0
-        return out
+        return goal_velocities(estimate, last, self._observer, self._goals, self.config.plan_dt)
 
     def _meta(self) -> dict[str, Any]:
         cfg = self.config
