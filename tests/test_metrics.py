@@ -9,6 +9,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from frontview.evaluation import ViewSpec
 from frontview.metrics import compute_metrics, first_good_view, team_lifetime
 from frontview.sim import Trace
 from frontview.sim.trace import TRACE_ARRAYS
@@ -20,6 +21,7 @@ def trace_of(observer, target_eval, energy_final=(1.0, 3.0, 0.0), threshold=0.5)
     m = len(energy_final)
     energy = np.linspace(0, 1, n)[:, None] * np.asarray(energy_final)[None]
     return Trace(
+        spec=ViewSpec(0.6, 0.12),
         t=np.arange(n) * 0.5,
         robots=np.zeros((n, m, 4)),
         targets=np.zeros((n, k, 3)),
@@ -91,7 +93,7 @@ def coverage_trace(covered, available=None, dt=1.0):
     fields["t"] = np.arange(n) * dt
     if available is not None:
         fields["available"] = np.asarray(available, dtype=bool)
-    return Trace(**fields, meta=tr.meta)
+    return Trace(**fields, spec=tr.spec, meta=tr.meta)
 
 
 def test_lifetime_by_hand():
@@ -166,6 +168,7 @@ def traffic_trace(observer, target_eval, active, threshold=0.5):
     n, k = observer.shape
     targets = np.where(active[..., None], 0.0, np.nan) * np.ones((n, k, 3))
     return Trace(
+        spec=ViewSpec(0.6, 0.12),
         t=np.arange(n) * 0.5, robots=np.zeros((n, 2, 4)), targets=targets,
         goals=np.zeros((n, 2, 2)), observer=observer, camera_eval=np.zeros((n, 2)),
         target_eval=np.asarray(target_eval, float), single_camera_best=np.zeros(n),

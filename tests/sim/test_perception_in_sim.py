@@ -227,7 +227,9 @@ def test_old_trace_files_load_with_the_truth_as_estimates(tmp_path):
     trace = _example_trace()
     arrays = {k: v for k, v in trace.arrays().items()
               if k not in ("robots_estimated", "targets_estimated")}
-    np.savez(tmp_path / "old.npz", **arrays, meta_json=np.array('{"name": "old"}'))
+    # files of earlier versions always carried the view spec in their metadata
+    old_meta = '{"name": "old", "spec": {"d_opt": 2.0, "sigma": 0.4}}'
+    np.savez(tmp_path / "old.npz", **arrays, meta_json=np.array(old_meta))
     back = Trace.load(tmp_path / "old.npz")
     np.testing.assert_array_equal(back.robots_estimated, trace.robots[..., :3])
     np.testing.assert_array_equal(back.targets_estimated, trace.targets)
@@ -238,7 +240,7 @@ def test_trace_rejects_estimates_of_the_wrong_shape():
     arrays = base.arrays()
     arrays["robots_estimated"] = np.zeros((2, 1, 4))
     with pytest.raises(ValueError, match=r"Trace.robots_estimated must have shape \(2, 1, 3\)"):
-        Trace(**arrays, meta=base.meta)
+        Trace(**arrays, spec=SPEC, meta=base.meta)
 
 
 # --- metrics by hand ---------------------------------------------------------------------
@@ -262,7 +264,7 @@ def tiny_trace():
     tgt[0, 1] += [5.0, 5.0, 1.0]                      # target 1 absent at the plan: ignored
     tgt[1] += 9.0                                     # not a planning sample: ignored
     arrays["targets_estimated"] = tgt
-    return Trace(**arrays, meta=base.meta)
+    return Trace(**arrays, spec=SPEC, meta=base.meta)
 
 
 def test_robot_rmse_by_hand():
@@ -282,7 +284,7 @@ def test_target_rmse_by_hand():
 def test_target_rmse_is_nan_without_a_recorded_plan():
     arrays = tiny_trace().arrays()
     arrays["plan_times"] = np.array([0.05])
-    trace = Trace(**arrays, meta={})
+    trace = Trace(**arrays, spec=SPEC, meta={})
     assert math.isnan(target_position_rmse(trace)) and math.isnan(target_facing_rmse(trace))
 
 
@@ -292,7 +294,7 @@ def test_constant_robot_offset_has_rmse_equal_to_its_size(dx, dy, dh):
     base = _example_trace()
     arrays = base.arrays()
     arrays["robots_estimated"] = arrays["robots"][..., :3] + [dx, dy, dh]
-    trace = Trace(**arrays, meta={})
+    trace = Trace(**arrays, spec=SPEC, meta={})
     assert robot_position_rmse(trace) == pytest.approx(math.hypot(dx, dy), abs=1e-12)
     assert robot_heading_rmse(trace) == pytest.approx(abs(dh), abs=1e-12)
 

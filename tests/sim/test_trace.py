@@ -7,8 +7,11 @@ import json
 import numpy as np
 import pytest
 
+from frontview.evaluation import ViewSpec
 from frontview.sim import TRACE_ARRAYS, Trace
 from frontview.sim.trace import _example_trace
+
+SPEC = ViewSpec(2.0, 0.4)  # the spec of _example_trace
 
 
 def test_save_load_round_trip(tmp_path):
@@ -33,7 +36,7 @@ def test_failed_save_leaves_the_old_file(tmp_path):
     path = tmp_path / "t.npz"
     _example_trace().save(path)
     before = path.read_bytes()
-    bad = Trace(**_example_trace().arrays(), meta={"oops": object()})
+    bad = Trace(**_example_trace().arrays(), spec=SPEC, meta={"oops": object()})
     with pytest.raises(TypeError):
         bad.save(path)
     assert path.read_bytes() == before
@@ -52,16 +55,16 @@ def test_sample_counts_must_agree():
     with pytest.raises(
         ValueError, match=r"Trace.energy must be an array with 2 samples, got shape \(3, 1\)"
     ):
-        Trace(**arrays)
+        Trace(**arrays, spec=SPEC)
 
 
 def test_equals_detects_differences_and_repr():
     a = _example_trace()
     arrays = a.arrays()
     arrays["camera_eval"] = arrays["camera_eval"] * 0.5
-    assert not a.equals(Trace(**arrays, meta=a.meta))
-    assert not a.equals(Trace(**a.arrays(), meta={"name": "other"}))
-    assert a.same_arrays(Trace(**a.arrays(), meta={"name": "other"}))
+    assert not a.equals(Trace(**arrays, spec=SPEC, meta=a.meta))
+    assert not a.equals(Trace(**a.arrays(), spec=SPEC, meta={"name": "other"}))
+    assert a.same_arrays(Trace(**a.arrays(), spec=SPEC, meta={"name": "other"}))
     assert repr(a) == "Trace(name='example', samples=2, t=0..0.1 s, robots=1, targets=1)"
     # the tracking arrays (gospa, target_track, tracks_confirmed) exist only with a tracker
     assert set(a.arrays()) == set(TRACE_ARRAYS) - {"gospa", "target_track", "tracks_confirmed"}

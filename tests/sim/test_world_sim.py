@@ -266,7 +266,9 @@ def test_trace_with_a_world_round_trips(tmp_path, busy_run):
     assert back.world.to_mapping() == ROOM.to_mapping()
     # a file written before `active` existed still loads: every finite pose is present
     arrays = {k: v for k, v in busy_run.arrays().items() if k != "active"}
-    np.savez(tmp_path / "old.npz", **arrays, meta_json=np.array("{}"))
+    # files of earlier versions always carried the view spec in their metadata
+    np.savez(tmp_path / "old.npz", **arrays,
+             meta_json=np.array('{"spec": {"d_opt": 1.0, "sigma": 0.2}}'))
     old = Trace.load(tmp_path / "old.npz")
     np.testing.assert_array_equal(old.active, busy_run.active)
 

@@ -72,7 +72,8 @@ class Recorder:
     ...                active=np.ones(1, dtype=bool), robots_estimated=np.zeros((1, 3)),
     ...                targets_estimated=np.zeros((1, 3)))
     >>> rec.plan(0.0)
-    >>> len(rec), rec.trace(upto=2).t.tolist()
+    >>> from frontview import ViewSpec
+    >>> len(rec), rec.trace(upto=2, spec=ViewSpec(2.0, 0.4)).t.tolist()
     (3, [0.0, 0.1])
     """
 

@@ -154,7 +154,7 @@ class Trace:
     gospa: FloatArray | None = None
     target_track: np.ndarray | None = None
     tracks_confirmed: np.ndarray | None = None
-    spec: ViewSpec = field(default_factory=lambda: ViewSpec(1.0, 0.2))
+    spec: ViewSpec
     world: Region | None = None
     threshold: float = 0.5
     meta: dict[str, Any] = field(default_factory=dict)
@@ -299,7 +299,9 @@ class Trace:
             arrays = {name: data[name] for name in TRACE_ARRAYS if name in data.files}
             meta = json.loads(str(data["meta_json"]))
         typed = {key: meta.pop(key, None) for key in _TYPED_META}
-        spec = ViewSpec(**typed["spec"]) if typed["spec"] else ViewSpec(1.0, 0.2)
+        if not typed["spec"]:
+            raise ScenarioError(f"{os.fspath(path)} is not a frontview trace: it has no view spec")
+        spec = ViewSpec(**typed["spec"])
         world = (None if typed["world"] is None
                  else Region.from_mapping(typed["world"], where=f"{os.fspath(path)}: world"))
         threshold = 0.5 if typed["threshold"] is None else float(typed["threshold"])
