@@ -103,3 +103,16 @@ def test_previous_plan_with_huge_counts_does_not_allocate():
     with pytest.raises(ValueError, match=r"plan.n_robots must be an integer in \[0, 1000000\]"):
         Plan.from_dict({"groups": [], "goals": [], "scores": [], "assignment": [],
                         "n_robots": 10**12, "n_targets": 0})
+
+
+@pytest.mark.parametrize(("kwargs", "match"), [
+    ({"duration": 1e300, "dt": 1e-300}, r"SimConfig\.duration must be at most 1e\+08 steps"),
+    ({"duration": 10.0, "dt": 1e-9}, r"SimConfig\.duration must be at most 1e\+08 steps"),
+    ({"duration": 1.0, "dt": 0.02, "plan_dt": 1e300}, r"SimConfig\.plan_dt must be at most"),
+])
+def test_runs_are_bounded_in_steps(kwargs, match):
+    from frontview.config import SimConfig
+    from frontview.errors import ParameterError
+
+    with pytest.raises(ParameterError, match=match):
+        SimConfig(**kwargs)

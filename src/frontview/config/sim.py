@@ -2,12 +2,17 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from .._validate import positive
 from ..errors import ParameterError
 
-__all__ = ["GOAL_MOTIONS", "SimConfig"]
+__all__ = ["GOAL_MOTIONS", "MAX_STEPS", "SimConfig"]
+
+MAX_STEPS = 10**8
+"""Most integration steps a run (and a planning period) may have: a bound on its memory
+and time, checked before anything is allocated."""
 
 GOAL_MOTIONS = ("hold", "extrapolate")
 """How goals move between planning steps: ``hold`` keeps a goal where the
@@ -58,6 +63,12 @@ class SimConfig:
         positive("SimConfig", "duration", self.duration)
         positive("SimConfig", "dt", self.dt)
         positive("SimConfig", "plan_dt", self.plan_dt)
+        for name in ("duration", "plan_dt"):  # a bounded run: memory and time grow with steps
+            steps = getattr(self, name) / self.dt
+            if not math.isfinite(steps) or steps > MAX_STEPS:
+                raise ParameterError(
+                    f"SimConfig.{name} must be at most {MAX_STEPS:.0e} steps of dt = "
+                    f"{self.dt!r}, got {getattr(self, name)!r}")
         if not _whole(self.plan_dt / self.dt):
             raise ParameterError(
                 f"SimConfig.plan_dt must be a whole multiple of dt = {self.dt!r}, "
@@ -89,4 +100,6 @@ class SimConfig:
 
 
 def _whole(ratio: float) -> bool:
+    if not math.isfinite(ratio):
+        return False
     return ratio >= 1 - 1e-9 and abs(ratio - round(ratio)) <= 1e-9 * max(1.0, ratio)
