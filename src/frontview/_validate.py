@@ -112,3 +112,18 @@ def finite(owner: str, field: str, value: float) -> None:
 def scalar_or_array(value: FloatArray) -> float | FloatArray:
     """A 0-d result becomes a Python float, as numpy ufuncs do for scalars."""
     return float(value) if np.ndim(value) == 0 else value
+
+
+def check_view_limits(owner: str, *, max_range: Any, fov: Any, clutter_rate: Any) -> None:
+    """The checks every camera model shares: ``max_range > 0``, ``fov`` in (0, 2 pi] (each
+    or None), ``clutter_rate >= 0`` and no clutter without a range to spread it over."""
+    if max_range is not None:
+        positive(owner, "max_range", max_range)
+    if fov is not None:
+        positive(owner, "fov", fov)
+        if fov > 2.0 * math.pi + 1e-12:
+            raise ParameterError(f"{owner}.fov must be in (0, 2*pi], got {fov!r}")
+    non_negative(owner, "clutter_rate", clutter_rate)
+    if clutter_rate > 0 and max_range is None:
+        raise ParameterError(
+            f"{owner}.clutter_rate must be 0 when max_range is None, got {clutter_rate!r}")

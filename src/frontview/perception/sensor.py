@@ -28,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from .._validate import FloatArray, as_matrix, non_negative, positive
+from .._validate import FloatArray, as_matrix, check_view_limits, non_negative, positive
 from ..errors import InputShapeError, ParameterError
 from .dead_reckoning import wrap_angle
 
@@ -87,18 +87,8 @@ class TargetSensor:
         fp = self.facing_prob
         if not isinstance(fp, (int, float)) or isinstance(fp, bool) or not 0.0 <= fp <= 1.0:
             raise ParameterError(f"TargetSensor.facing_prob must be in [0, 1], got {fp!r}")
-        if self.max_range is not None:
-            positive("TargetSensor", "max_range", self.max_range)
-        if self.fov is not None:
-            positive("TargetSensor", "fov", self.fov)
-            if self.fov > 2.0 * math.pi + 1e-12:
-                raise ParameterError(f"TargetSensor.fov must be in (0, 2*pi], got {self.fov!r}")
-        non_negative("TargetSensor", "clutter_rate", self.clutter_rate)
-        if self.clutter_rate > 0 and self.max_range is None:
-            raise ParameterError(
-                f"TargetSensor.clutter_rate must be 0 when max_range is None, "
-                f"got {self.clutter_rate!r}"
-            )
+        check_view_limits("TargetSensor", max_range=self.max_range, fov=self.fov,
+                          clutter_rate=self.clutter_rate)
 
     def sigma_at(self, distance: Any) -> FloatArray:
         """Position noise standard deviation at ``distance`` metres."""

@@ -20,7 +20,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from .._validate import FloatArray, as_matrix, non_negative, positive
+from .._validate import FloatArray, as_matrix, check_view_limits, non_negative, positive
 from ..errors import InputShapeError, ParameterError
 from .base import SensorBase, register_sensor
 from .measurements import CameraScan
@@ -96,17 +96,8 @@ class CameraSensor(SensorBase):
             if not ok:
                 raise ParameterError(
                     f"CameraSensor.{name} must be in {'(0' if lo_open else '[0'}, 1], got {v!r}")
-        if self.max_range is not None:
-            positive("CameraSensor", "max_range", self.max_range)
-        if self.fov is not None:
-            positive("CameraSensor", "fov", self.fov)
-            if self.fov > 2.0 * math.pi + 1e-12:
-                raise ParameterError(f"CameraSensor.fov must be in (0, 2*pi], got {self.fov!r}")
-        non_negative("CameraSensor", "clutter_rate", self.clutter_rate)
-        if self.clutter_rate > 0 and self.max_range is None:
-            raise ParameterError(
-                "CameraSensor.clutter_rate must be 0 without a max_range, got "
-                f"{self.clutter_rate!r}")
+        check_view_limits("CameraSensor", max_range=self.max_range, fov=self.fov,
+                          clutter_rate=self.clutter_rate)
         if self.period is not None:
             positive("CameraSensor", "period", self.period)
         fixed = np.asarray(self.fixed, dtype=np.float64).reshape(-1, 3) if len(self.fixed) else (

@@ -68,6 +68,7 @@ from ..world.navigation import NavigationParams
 from ..world.region import Region
 from .faults import FaultMasks, FaultSchedule
 from .goal_motion import goal_velocities
+from .paths import sample_target_paths
 from .perception_hooks import (
     Localizer,
     believed_state,
@@ -337,16 +338,9 @@ class Simulation:
         n_steps, dt = cfg.n_steps, cfg.dt
         m, k = self.n_robots, len(self.targets)
         self._times = np.arange(n_steps + 1, dtype=np.float64) * dt
-        paths = np.stack(
-            [mod.sample(self._times, r) for mod, r in
-             zip(self.targets, target_rng.spawn(k), strict=True)],
-            axis=1,
-        ) if k else np.zeros((n_steps + 1, 0, 3))  # (T, K, 3)
-        if self.traffic is not None and self.world is not None:
-            # the visitors' streams branch off after the fixed targets' ones
-            visits = self.traffic.sample(self.world, self._times, seed=target_rng.spawn(1)[0])
-            paths = np.concatenate([paths, visits.poses], axis=1)
-            k = paths.shape[1]
+        paths = sample_target_paths(self.targets, self._times, target_rng,
+                                    traffic=self.traffic, world=self.world)
+        k = paths.shape[1]
         self._paths = paths
         self._present_at = ~np.isnan(paths[..., 0])  # (T, K): who is in S at each step
         self._driver = None

@@ -32,6 +32,7 @@ from ..perception.localizer import PerfectLocalizer
 from ..rng import Seed, make_rng
 from ..scenario.build import build_simulation
 from ..scenario.schema import Scenario
+from ..sim.paths import sample_target_paths
 from ..sim.perception_hooks import feed_observers, reset_state
 from .faults import FaultPlan
 from .keys import TeamKeys
@@ -90,14 +91,8 @@ def target_paths(scenario: Scenario, seed: Seed) -> TargetPaths:
     target_rng, estimate_rng = rng.spawn(2)
     (localize_rng,) = rng.spawn(1)
     times = np.arange(cfg.n_steps + 1, dtype=np.float64) * cfg.dt
-    k = len(scenario.targets)
-    poses = np.stack(
-        [mod.sample(times, r) for mod, r in
-         zip(scenario.targets, target_rng.spawn(k), strict=True)], axis=1,
-    ) if k else np.zeros((cfg.n_steps + 1, 0, 3))
-    if scenario.traffic is not None and scenario.world is not None:
-        visits = scenario.traffic.sample(scenario.world, times, seed=target_rng.spawn(1)[0])
-        poses = np.concatenate([poses, visits.poses], axis=1)
+    poses = sample_target_paths(scenario.targets, times, target_rng, traffic=scenario.traffic,
+                                world=scenario.world)
     return TargetPaths(times, poses, ~np.isnan(poses[..., 0]), estimate_rng, localize_rng)
 
 
