@@ -106,6 +106,10 @@ def test_pipeline_rows(rows):
     for kind in ("world_crowd_plan", "dense_crowd"):
         _positive(kinds[kind], "median_ms", "reference_ms")
         assert isinstance(kinds[kind]["meets_target"], bool)
+    gif = kinds["animation"]
+    assert (gif["scenario"], gif["format"], gif["frames"]) == ("atrium", "gif", 20)
+    _positive(gif, "median_s", "reference_s", "ratio")
+    assert gif["ratio"] == gif["reference_s"] / gif["median_s"]
 
 
 def test_table_and_targets_summary(rows):
@@ -115,8 +119,8 @@ def test_table_and_targets_summary(rows):
         assert f"{name}: " in table
     summary = targets_summary(everything)
     # one line per target of issue 7: planning (2 scenes x 2 policies), evaluation, sim, memory;
-    # and of issue 19 (pipeline): crowded, world crowd plan and simulation, dense crowd
-    assert summary.count(": met") + summary.count(": NOT met") == 7 + 4
+    # and of issue 19 (pipeline): crowded, world crowd plan and simulation, dense crowd, GIF
+    assert summary.count(": met") + summary.count(": NOT met") == 7 + 5
 
 
 def test_cli_json_out_and_unknown_suite(tmp_path, capsys, monkeypatch, rows):

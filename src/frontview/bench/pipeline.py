@@ -19,6 +19,11 @@ Rows (``kind``):
   ``robot_steps_per_s``, the robot-steps of the navigated simulation per
   second of wall time (planning included; ``inner_robot_steps_per_s``
   without it);
+* ``animation``: the ``atrium`` GIF (``frontview run atrium --animate gif``'s
+  frames) as shipped (static parts drawn once, frames blitted over them and
+  encoded with one palette) against the same scene written the usual
+  matplotlib way (``FuncAnimation(blit=False)`` and ``PillowWriter``: every
+  frame redrawn, as the renderer the issue timed did), in the same run;
 * ``dense_crowd``: one planning step of :class:`frontview.scheduling.Planner`
   for K = 500 targets in 90 m x 90 m (1 per 16 m^2, random headings) and
   M = 1000 robots, d_opt 2, sigma 0.4, against the ``nearest`` policy in the
@@ -55,8 +60,10 @@ TARGET_CROWDED_MS = 10.0
 TARGET_WORLD_CROWD_MS = 25.0
 TARGET_DENSE_MS = 25.0
 TARGET_WORLD_ROBOT_STEPS_PER_S = 2e5
+TARGET_ANIMATION_SPEEDUP = 10.0
 """Issue 19: crowded planning step <= 10 ms, world crowd <= 25 ms, dense crowd
-<= 25 ms, the navigated world simulation at M = 200 >= 2e5 robot-steps/s."""
+<= 25 ms, the navigated world simulation at M = 200 >= 2e5 robot-steps/s, the
+atrium GIF >= 10x faster than the usual matplotlib rendering."""
 
 
 def _wrap(obj: Any, name: str, acc: dict[str, float], key: str) -> None:
@@ -285,6 +292,45 @@ def dense_rows(*, repeats: int) -> list[dict[str, Any]]:
     }]
 
 
+def animation_rows(*, max_frames: int, repeats: int) -> list[dict[str, Any]]:
+    """The atrium GIF, blitted as shipped and redrawn per frame, interleaved."""
+    import tempfile
+    from pathlib import Path
+
+    from ..plotting import animation
+    from ..scenario import load_scenario, simulate
+
+    trace = simulate(load_scenario("atrium"), seed=0)
+    frames = animation.frame_indices(trace, max_frames=max_frames)
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp)
+
+        def shipped() -> None:
+            animation.animate(trace, out / "shipped.gif", max_frames=max_frames)
+
+        def redrawn() -> None:  # matplotlib's own way: every frame redrawn, PillowWriter
+            from matplotlib.animation import FuncAnimation, PillowWriter
+
+            scene = animation._Scene(trace, size=None, dpi=100, frames=frames)
+            for artist in scene.artists:
+                artist.set_animated(False)
+            anim = FuncAnimation(scene.fig, scene.update, frames=[int(n) for n in frames],
+                                 blit=False, cache_frame_data=False)
+            anim.save(str(out / "redrawn.gif"), writer=PillowWriter(fps=15))
+            scene.fig.clear()
+
+        fast, slow = interleaved_medians([shipped, redrawn], repeats, warmup=False)
+    speedup = slow.wall / fast.wall
+    return [{
+        "suite": "pipeline", "kind": "animation", "scenario": "atrium", "format": "gif",
+        "frames": len(frames), "median_s": fast.wall, "cpu_s": fast.cpu,
+        "reference": "FuncAnimation(blit=False) + PillowWriter", "reference_s": slow.wall,
+        "ratio": speedup,
+        "repeats": repeats, "target_ratio": TARGET_ANIMATION_SPEEDUP,
+        "meets_target": bool(speedup >= TARGET_ANIMATION_SPEEDUP),
+    }]
+
+
 def run(quick: bool = False) -> list[dict[str, Any]]:
     """All rows (see the module docstring); ``quick``: shorter runs, fewer repeats."""
     repeats = 1 if quick else 3
@@ -294,4 +340,5 @@ def run(quick: bool = False) -> list[dict[str, Any]]:
         rows += scenario_rows(name, duration=duration, repeats=repeats)
     rows += world_crowd_rows(duration=0.5 if quick else 3.0, repeats=repeats)
     rows += dense_rows(repeats=3 if quick else 9)
+    rows += animation_rows(max_frames=20 if quick else 200, repeats=1 if quick else 3)
     return rows

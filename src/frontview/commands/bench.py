@@ -81,6 +81,7 @@ TARGETS = {
     "target_ms": ("median_ms", "<="),
     "target_pairs_per_s": ("pairs_per_s", ">="),
     "target_robot_steps_per_s": ("robot_steps_per_s", ">="),
+    "target_ratio": ("ratio", ">="),
 }
 
 
@@ -98,7 +99,7 @@ def targets_summary(rows: list[dict]) -> str:
     for row in rows:
         if row.get("meets_target") is None:
             continue
-        case = " ".join(f"{k}={row[k]}" for k in ("scene", "policy", "K", "M", "in")
+        case = " ".join(f"{k}={row[k]}" for k in ("scene", "scenario", "policy", "K", "M", "in")
                         if row.get(k) is not None)
         what = f"exponent {_fmt(row.get('exponent'))} < 1.5 (memory per step O(M + K))"
         for key, (measured, op) in TARGETS.items():

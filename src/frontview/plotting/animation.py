@@ -209,6 +209,18 @@ class _Scene:
 
     def frame(self, n: int) -> Any:
         """Draw sample ``n`` over the background; the frame as an RGB PIL image."""
+        self.update(n)
+        self.canvas.restore_region(self.background)
+        for artist in self.artists:
+            self.fig.draw_artist(artist)
+        from PIL import Image
+
+        w, h = self.canvas.get_width_height(physical=True)
+        rgba = Image.frombuffer("RGBA", (w, h), self.canvas.buffer_rgba(), "raw", "RGBA", 0, 1)
+        return rgba.convert("RGB")
+
+    def update(self, n: int) -> None:
+        """Set the moving artists to sample ``n`` (drawing is the caller's)."""
         tr = self.trace
         rb, tg = tr.robots[n], tr.targets[n]
         colors = np.asarray(self.colors)
@@ -240,14 +252,6 @@ class _Scene:
         self.cameras.set_offsets(rb[:, :2])
         self.numbers.set_offsets(rb[:, :2])
         self.clock.set_text(f"t = {tr.t[n]:6.2f} s")
-        self.canvas.restore_region(self.background)
-        for artist in self.artists:
-            self.fig.draw_artist(artist)
-        from PIL import Image
-
-        w, h = self.canvas.get_width_height(physical=True)
-        rgba = Image.frombuffer("RGBA", (w, h), self.canvas.buffer_rgba(), "raw", "RGBA", 0, 1)
-        return rgba.convert("RGB")
 
 
 def _write_gif(scene: _Scene, frames: np.ndarray, path: Path, fps: int,
