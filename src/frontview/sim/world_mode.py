@@ -213,6 +213,7 @@ class WorldDriver:
     def step(
         self, state: FloatArray, goals: FloatArray, alive: np.ndarray, dt: float, team: Team,
         override: FloatArray | None = None, *, believed: FloatArray | None = None,
+        movers: Any = None,
     ) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Move the team one step towards ``goals`` (NaN: hold) without collisions.
 
@@ -232,6 +233,11 @@ class WorldDriver:
             on the beliefs: the robots decide with what they know; the
             commands then move the true bodies (and a stop holds them).
             Default: the true poses (perfect localization).
+        movers : tuple or None, optional
+            ``(positions (K, 2), velocities (K, 2), radius)`` of discs the
+            robots keep clear of without their reacting (see
+            :func:`frontview.world.safe_velocities`), in the navigator and
+            in the emergency-stop check.
 
         Returns
         -------
@@ -247,7 +253,7 @@ class WorldDriver:
         target = np.where(np.isnan(goals), self.hold, goals)
         target = np.where(alive[:, None], target, p)  # an empty battery: stay put
         self.navigator.set_goals(p, target)
-        v = self.navigator.step(p, max_speed=self.vmax)
+        v = self.navigator.step(p, max_speed=self.vmax, movers=movers)
         v[~alive] = 0.0
         self.navigator.velocities[~alive] = 0.0
         command = team.to_velocity(view, v, dt)
@@ -259,11 +265,13 @@ class WorldDriver:
         out, moved, turned = team.step(state, command, dt, ~alive)
         if check.any():
             if believed is None:
-                out, moved, turned = self._emergency_stops(state, out, moved, turned, check, dt)
+                out, moved, turned = self._emergency_stops(state, out, moved, turned, check, dt,
+                                                           movers)
                 self.navigator.velocities = (out[:, :2] - p) / dt
             else:  # the robots check the step they predict from their beliefs
                 predicted, _, _ = team.step(view, command, dt, ~alive)
-                stopped, _, _ = self._emergency_stops(view, predicted, moved, turned, check, dt)
+                stopped, _, _ = self._emergency_stops(view, predicted, moved, turned, check, dt,
+                                                      movers)
                 stop = np.all(stopped[:, :3] == view[:, :3], axis=1) & ~np.all(
                     predicted[:, :3] == view[:, :3], axis=1)
                 if stop.any():
@@ -277,7 +285,7 @@ class WorldDriver:
 
     def _emergency_stops(
         self, state: FloatArray, out: FloatArray, moved: FloatArray, turned: FloatArray,
-        check: np.ndarray, dt: float,
+        check: np.ndarray, dt: float, movers: Any = None,
     ) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Robots ``check`` whose step leaves their step-safety set stay put, speeds zero."""
         p = state[:, :2]
@@ -291,7 +299,8 @@ class WorldDriver:
         reach = np.where(np.einsum("ij,ij->i", chord, ahead) < 0.0, -reach, reach)  # reversing
         apex = p + reach[:, None] * ahead
         points = np.stack([out[:, :2], apex], axis=1)
-        safe = step_is_safe(p, points, self.params.radius, self.vmax, self.world, dt=dt)
+        safe = step_is_safe(p, points, self.params.radius, self.vmax, self.world, dt=dt,
+                            movers=movers)
         stop = check & (~safe | (np.abs(dtheta) >= math.pi))
         if not stop.any():
             return out, moved, turned

@@ -17,6 +17,12 @@ half-planes in velocity space (and its speed disc):
   ``r_i`` from every wall during the whole step, whatever the others do
   within their own half-planes. They always contain ``v = 0``.
 
+Movers (people, or anything else that moves without reacting) are discs
+that move straight at their velocity ``u_k`` over the step; the robot takes
+the whole responsibility: step-safety ``n . v <= n . u_k + (d - r_i - R_k) / dt``
+(hard, like walls) and, for the nearest few, ORCA's anticipation with the
+obstacle horizon (soft).
+
 When ORCA and step-safety together leave no velocity (dense crowds against
 walls), ORCA is dropped for that robot and step-safety alone decides, so the
 guarantee never lapses. The small linear program of each robot (2 variables,
@@ -65,12 +71,39 @@ def _positive(name: str, value: float) -> float:
     return float(value)
 
 
+def _movers(movers: Any) -> tuple[FloatArray, FloatArray, FloatArray] | None:
+    """Validated ``(positions (K, 2), velocities (K, 2), radius (K,))``, or None."""
+    if movers is None:
+        return None
+    if not isinstance(movers, tuple) or len(movers) != 3:
+        raise ParameterTypeError(
+            "movers must be None or a tuple (positions, velocities, radius), "
+            f"got {type(movers).__name__}"
+        )
+    q = as_matrix(movers[0], "movers positions", 2)
+    u = as_matrix(movers[1], "movers velocities", 2)
+    if u.shape != q.shape:
+        raise InputShapeError(f"movers velocities must have shape {q.shape}, got shape {u.shape}")
+    rad = np.asarray(movers[2], dtype=float)
+    if rad.ndim == 0:
+        rad = np.full(len(q), float(rad))
+    if rad.shape != (len(q),):
+        raise InputShapeError(
+            f"movers radius must be a number or have shape ({len(q)},), got shape {rad.shape}"
+        )
+    if not np.all(np.isfinite(rad)) or np.any(rad < 0):
+        raise PlanningError(f"movers radius must be finite and >= 0, got {rad.tolist()!r}")
+    return q, u, rad
+
+
 def _orca_lines(
-    rel: FloatArray, rel_vel: FloatArray, rr: FloatArray, v_own: FloatArray, tau: float, dt: float
+    rel: FloatArray, rel_vel: FloatArray, rr: FloatArray, v_own: FloatArray, tau: float,
+    dt: float, share: float = 0.5,
 ) -> tuple[FloatArray, FloatArray]:
     """ORCA half-planes ``a . v <= b`` for robot-neighbour pairs (RVO2's construction).
 
-    ``rel = p_j - p_i``, ``rel_vel = v_i - v_j``, ``rr = r_i + r_j``, all (..., 2) or (...).
+    ``rel = p_j - p_i``, ``rel_vel = v_i - v_j``, ``rr = r_i + r_j``, all (..., 2) or (...);
+    ``share`` is robot i's part of the avoidance (1 against a mover that does not react).
     """
     px, py = rel[..., 0], rel[..., 1]
     vx, vy = rel_vel[..., 0], rel_vel[..., 1]
@@ -104,7 +137,7 @@ def _orca_lines(
         apart[..., None], np.where(on_disc[..., None], dir_disc, dir_leg), dir_hit
     )
     u = np.where(apart[..., None], np.where(on_disc[..., None], u_disc, u_leg), u_hit)
-    point = v_own + 0.5 * u
+    point = v_own + share * u
     a = np.stack([direction[..., 1], -direction[..., 0]], axis=-1)  # permitted: left of direction
     return a, (a * point).sum(-1)
 
@@ -169,6 +202,7 @@ def safe_velocities(
     obstacle_time_horizon: float = 1.0,
     max_neighbors: int = 8,
     max_edges: int = 6,
+    movers: Any = None,
 ) -> FloatArray:
     """Velocities near the preferred ones that keep disc robots apart and inside the free space.
 
@@ -193,14 +227,21 @@ def safe_velocities(
     max_neighbors, max_edges : int, optional
         ORCA considers this many nearest robots and wall edges (the
         step-safety half-planes always include every robot and edge within
-        reach of one step).
+        reach of one step); also this many nearest movers.
+    movers : tuple or None, optional
+        ``(positions (K, 2), velocities (K, 2), radius)`` of discs that move
+        straight at their velocities and do not react (radius a number or
+        (K,), >= 0): each robot keeps ``|p_i - q_k| >= r_i + radius_k``
+        during the step, and is pushed out of a disc it already is in.
 
     Returns
     -------
     ndarray, shape (M, 2)
         Velocities with ``|v_i| <= max_speed_i``. Moving every robot by
         ``v_i dt`` keeps ``|p_i - p_j| >= r_i + r_j`` and a distance of at
-        least ``r_i`` to every wall edge.
+        least ``r_i`` to every wall edge (and ``r_i + radius_k`` from every
+        mover moving at its velocity), whenever each robot's step-safety
+        program is feasible.
 
     Examples
     --------
@@ -213,6 +254,15 @@ def safe_velocities(
     (True, True)
     >>> safe_velocities([[0.0, 0.0]], [[1.0, 0.0]], 0.5, 1.0, dt=0.1)
     array([[1., 0.]])
+
+    A person (radius 0.3) 1 m ahead walking towards the robot at 0.5 m/s: the
+    gap of 0.2 m may close by at most 0.2 m in the step of 0.1 s, of which
+    the person takes 0.05 m:
+
+    >>> person = ([[1.0, 0.0]], [[-0.5, 0.0]], 0.3)
+    >>> safe_velocities([[0.0, 0.0]], [[2.0, 0.0]], 0.5, 2.0, dt=0.1, movers=person,
+    ...                 obstacle_time_horizon=1e-3).round(6)
+    array([[1.5, 0. ]])
     """
     p = as_matrix(positions, "positions", 2)
     m = len(p)
@@ -232,6 +282,7 @@ def safe_velocities(
     vc = vp if velocities is None else as_matrix(velocities, "velocities", 2)
     if vc.shape != p.shape:
         raise InputShapeError(f"velocities must have shape {p.shape}, got shape {vc.shape}")
+    mv = _movers(movers)
     if m == 0:
         return np.zeros((0, 2))
     rows = np.arange(m)[:, None]
@@ -290,6 +341,29 @@ def safe_velocities(
             on = d[rows, e] < reach_obs
             if on.any():
                 add(normal[rows, e], (d[rows, e] - r[:, None]) / tau_obs, on, False)
+    if mv is not None and len(mv[0]):
+        q, u, rk = mv
+        rel = q[None, :, :] - p[:, None, :]  # rel[i, k] = q_k - p_i
+        dist = np.hypot(rel[..., 0], rel[..., 1])
+        rr = r[:, None] + rk[None, :]
+        closing = vmax[:, None] + np.hypot(u[:, 0], u[:, 1])[None, :]
+        order = np.argsort(dist, axis=1, kind="stable")
+        n_step = int((dist < rr + closing * dt).sum(axis=1).max())
+        if n_step:
+            k = order[:, :n_step]
+            d, rr_k = dist[rows, k], rr[rows, k]
+            on = d < rr_k + closing[rows, k] * dt
+            n = rel[rows, k] / np.maximum(d, 1e-300)[..., None]
+            tol = VEL_RTOL * vmax[:, None]
+            add(n, (n * u[k]).sum(-1) + (d - rr_k) / dt - tol, on, True)
+        n_orca = min(max_neighbors, len(q))
+        if n_orca:
+            k = order[:, :n_orca]
+            on = dist[rows, k] < rr[rows, k] + closing[rows, k] * tau_obs
+            if on.any():
+                a, b = _orca_lines(rel[rows, k], vc[:, None, :] - u[k], rr[rows, k],
+                                   vc[:, None, :], tau_obs, dt, share=1.0)
+                add(a, b, on, False)
     if not blocks_a:
         speed = np.hypot(vp[:, 0], vp[:, 1])
         return vp * np.minimum(1.0, vmax / np.maximum(speed, 1e-300))[:, None]
@@ -309,7 +383,7 @@ def safe_velocities(
 
 def step_is_safe(
     positions: Any, waypoints: Any, radius: Any, max_speed: Any, world: Region | None = None,
-    *, dt: float,
+    *, dt: float, movers: Any = None,
 ) -> np.ndarray:
     """Whether each robot's motion stays inside its step-safety half-planes.
 
@@ -318,7 +392,8 @@ def step_is_safe(
     within reach, ``n . d <= d_e - r_i`` towards each wall edge within reach),
     bound a convex set of displacements that contains 0. Every point of it
     keeps the robot clear of the walls and, when each neighbour keeps to its
-    own set, of the neighbours. A motion whose path lies in the convex hull of
+    own set, of the neighbours. Towards each mover within reach the set has
+    ``n . (d - u_k dt) <= d_k - r_i - radius_k``. A motion whose path lies in the convex hull of
     ``waypoints`` (for a unicycle's arc: its chord's end and the apex of its
     tangents) is safe when every waypoint is in the set.
 
@@ -331,6 +406,8 @@ def step_is_safe(
     radius, max_speed : float or array_like, shape (M,)
     world : Region or None
     dt : float
+    movers : tuple or None, optional
+        As :func:`safe_velocities`.
 
     Returns
     -------
@@ -354,6 +431,7 @@ def step_is_safe(
     r = _per_robot(radius, m, "radius")
     vmax = _per_robot(max_speed, m, "max_speed")
     dt = _positive("dt", dt)
+    mv = _movers(movers)
     d = w - p[:, None, :]  # (M, P, 2) displacements
     ok = np.ones(m, dtype=bool)
     if m > 1:
@@ -373,5 +451,15 @@ def step_is_safe(
         normal /= np.maximum(de, 1e-300)[..., None]
         lhs = np.einsum("iec,ipc->iep", normal, d)
         rhs = de - r[:, None]
+        ok &= ~np.any(on[..., None] & (lhs > rhs[..., None] + 1e-12), axis=(1, 2))
+    if mv is not None and len(mv[0]) and m:
+        q, u, rk = mv
+        rel = q[None, :, :] - p[:, None, :]
+        dist = np.hypot(rel[..., 0], rel[..., 1])
+        rr = r[:, None] + rk[None, :]
+        on = dist < rr + (vmax[:, None] + np.hypot(u[:, 0], u[:, 1])[None, :]) * dt
+        n = rel / np.maximum(dist, 1e-300)[..., None]
+        lhs = np.einsum("ikc,ipc->ikp", n, d) - dt * (n * u[None]).sum(-1)[..., None]
+        rhs = dist - rr
         ok &= ~np.any(on[..., None] & (lhs > rhs[..., None] + 1e-12), axis=(1, 2))
     return ok

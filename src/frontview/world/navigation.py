@@ -210,7 +210,7 @@ class Navigator:
         """Whether a robot centred at p can move straight to q without touching a wall."""
         return ~segments_cross(p, q, self._body_edges)
 
-    def step(self, positions: Any, *, max_speed: Any = None) -> FloatArray:
+    def step(self, positions: Any, *, max_speed: Any = None, movers: Any = None) -> FloatArray:
         """Safe velocities for this step; call ``set_goals`` first.
 
         Parameters
@@ -219,6 +219,10 @@ class Navigator:
         max_speed : float or array_like, shape (M,), optional
             Per-robot speed limits for this step (each > 0); default
             ``params.max_speed`` for every robot.
+        movers : tuple or None, optional
+            ``(positions (K, 2), velocities (K, 2), radius)`` of discs that do
+            not react (people): kept clear of as
+            :func:`~frontview.world.avoidance.safe_velocities` says.
 
         Returns
         -------
@@ -249,7 +253,7 @@ class Navigator:
         v = safe_velocities(
             p, vp, prm.radius, vmax, self.world, dt=prm.dt, velocities=self.velocities,
             time_horizon=prm.time_horizon, obstacle_time_horizon=prm.obstacle_time_horizon,
-            max_neighbors=prm.max_neighbors, max_edges=prm.max_edges,
+            max_neighbors=prm.max_neighbors, max_edges=prm.max_edges, movers=movers,
         )
         self.velocities = v
         wants = np.hypot(*vp.T) > 0.5 * vmax
