@@ -6,6 +6,9 @@ and navigation use the same arithmetic and the same tolerances.
 
 from __future__ import annotations
 
+import math
+from typing import Any
+
 import numpy as np
 import shapely
 from shapely.geometry.base import BaseGeometry
@@ -13,6 +16,7 @@ from shapely.geometry.base import BaseGeometry
 from .._validate import FloatArray
 
 __all__ = [
+    "EdgeIndex",
     "closest_points_on_segments",
     "cross2",
     "point_segment_distance",
@@ -127,6 +131,54 @@ def segments_cross(p: FloatArray, q: FloatArray, edges: FloatArray) -> np.ndarra
         hit &= o3 < 0.0  # ... and the edge's ends strictly on opposite sides of the segment's
         out[s] = hit.any(axis=1)
     return out
+
+
+class EdgeIndex:
+    """Fixed edges for many :func:`segments_cross` queries (the navigator's sight checks).
+
+    With the compiled kernels (:mod:`._kernels`) the edges are bucketed in a
+    uniform grid, built on the first query, and each segment is tested only
+    against the edges of the cells it passes; without them the query is
+    :func:`segments_cross`. Both give the same answers.
+
+    Parameters
+    ----------
+    edges : ndarray, shape (E, 2, 2)
+
+    Examples
+    --------
+    >>> square = np.array([[[0, 0], [1, 0]], [[1, 0], [1, 1]], [[1, 1], [0, 1]],
+    ...                    [[0, 1], [0, 0]]], dtype=float)
+    >>> EdgeIndex(square).crosses(np.array([[0.5, 0.5], [0.2, 0.2]]),
+    ...                           np.array([[2.0, 0.5], [0.8, 0.8]]))
+    array([ True, False])
+    """
+
+    def __init__(self, edges: FloatArray) -> None:
+        self.edges = np.array(edges, dtype=np.float64, order="C").reshape(-1, 2, 2)
+        self._grid: tuple[Any, ...] | None = None
+
+    def __repr__(self) -> str:
+        return f"EdgeIndex(n_edges={len(self.edges)})"
+
+    def crosses(self, p: FloatArray, q: FloatArray) -> np.ndarray:
+        """Whether each segment ``p[i] -> q[i]`` properly crosses an edge, shape (N,)."""
+        from . import _kernels
+
+        kernels = _kernels.load()
+        if kernels is None or not len(self.edges) or not len(p):
+            return segments_cross(p, q, self.edges)
+        if self._grid is None:
+            lo = self.edges.reshape(-1, 2).min(axis=0)
+            hi = self.edges.reshape(-1, 2).max(axis=0)
+            side = max(float((hi - lo).max()), 1e-9)
+            cell = side / max(1.0, math.ceil(math.sqrt(len(self.edges))))
+            nx, ny = (max(1, math.ceil(float(x) / cell)) for x in (hi - lo) + 1e-12)
+            start, items = kernels.edge_grid(self.edges, float(lo[0]), float(lo[1]), cell, nx, ny)
+            self._grid = (start, items, float(lo[0]), float(lo[1]), cell, nx, ny)
+        return np.asarray(kernels.segments_cross(
+            np.ascontiguousarray(p, dtype=np.float64), np.ascontiguousarray(q, dtype=np.float64),
+            self.edges, *self._grid))
 
 
 def ring_edges(geom: BaseGeometry) -> FloatArray:

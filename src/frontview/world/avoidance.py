@@ -41,6 +41,7 @@ import numpy as np
 
 from .._validate import FloatArray, as_matrix
 from ..errors import InputShapeError, ParameterTypeError, PlanningError
+from . import _kernels
 from ._geometry import closest_points_on_segments
 from .region import Region
 
@@ -69,6 +70,17 @@ def _positive(name: str, value: float) -> float:
     if not (math.isfinite(value) and value > 0):
         raise PlanningError(f"{name} must be finite and > 0, got {value!r}")
     return float(value)
+
+
+def _c(a: FloatArray) -> FloatArray:
+    """A C-contiguous, writeable float64 array (one compiled signature for the kernels)."""
+    if a.dtype == np.float64 and a.flags.c_contiguous and a.flags.writeable:
+        return a
+    return np.array(a, dtype=np.float64, order="C")
+
+
+def _world_edges(world: Region | None) -> FloatArray:
+    return np.zeros((0, 2, 2)) if world is None else _c(world.edges)
 
 
 def _movers(movers: Any) -> tuple[FloatArray, FloatArray, FloatArray] | None:
@@ -148,7 +160,7 @@ def _closest_feasible(
     """Per robot, the velocity nearest ``vp`` with ``a . v <= b`` (active rows) and ``|v| <= vmax``.
 
     Returns velocities (M, 2) and whether each program was feasible; an
-    infeasible one gets the candidate of least worst violation.
+    infeasible one gets the candidate in the speed disc of least worst violation.
     """
     m, c, _ = a.shape
     tol = VEL_RTOL * vmax[:, None]
@@ -178,12 +190,14 @@ def _closest_feasible(
     cand = np.concatenate(cands, axis=1)  # (M, N, 2)
     ok = np.concatenate(valid, axis=1)
     excess = np.einsum("mnk,mck->mnc", cand, a) - b[:, None, :]
-    worst = np.where(active[:, None, :], excess, -np.inf).max(axis=-1, initial=-np.inf)
-    worst = np.maximum(worst, np.hypot(cand[..., 0], cand[..., 1]) - vmax[:, None])
+    lines = np.where(active[:, None, :], excess, -np.inf).max(axis=-1, initial=-np.inf)
+    over = np.hypot(cand[..., 0], cand[..., 1]) - vmax[:, None]
+    worst = np.maximum(lines, over)
     feasible = ok & (worst <= tol)
     cost = ((cand - vp[:, None]) ** 2).sum(-1)
     pick = np.argmin(np.where(feasible, cost, np.inf), axis=1)
-    fallback = np.argmin(np.where(ok, worst, np.inf), axis=1)
+    # the speed limit holds even then (0 is always a candidate)
+    fallback = np.argmin(np.where(ok & (over <= tol), lines, np.inf), axis=1)
     found = feasible.any(axis=1)
     pick = np.where(found, pick, fallback)
     return cand[np.arange(m), pick], found
@@ -285,6 +299,12 @@ def safe_velocities(
     mv = _movers(movers)
     if m == 0:
         return np.zeros((0, 2))
+    kernels = _kernels.load()
+    if kernels is not None:
+        q, u, rk = mv if mv is not None else (np.zeros((0, 2)),) * 2 + (np.zeros(0),)
+        return np.asarray(kernels.velocities(
+            _c(p), _c(vp), _c(vc), _c(r), _c(vmax), _world_edges(world), _c(q), _c(u), _c(rk),
+            dt, tau, tau_obs, max_neighbors, max_edges, VEL_RTOL))
     rows = np.arange(m)[:, None]
     blocks_a: list[FloatArray] = []
     blocks_b: list[FloatArray] = []
@@ -307,7 +327,8 @@ def safe_velocities(
         order = np.argsort(dist, axis=1, kind="stable")
         n_step = int((dist < reach_step).sum(axis=1).max())
         if n_step:
-            j = order[:, :n_step]
+            # by slack, so that the first n_step hold every one within reach
+            j = np.argsort(dist - reach_step, axis=1, kind="stable")[:, :n_step]
             d, rel_j, rr_j = dist[rows, j], rel[rows, j], rr[rows, j]
             on = d < reach_step[rows, j]
             n = rel_j / np.maximum(d, 1e-300)[..., None]
@@ -348,11 +369,12 @@ def safe_velocities(
         rr = r[:, None] + rk[None, :]
         closing = vmax[:, None] + np.hypot(u[:, 0], u[:, 1])[None, :]
         order = np.argsort(dist, axis=1, kind="stable")
-        n_step = int((dist < rr + closing * dt).sum(axis=1).max())
+        slack = dist - (rr + closing * dt)
+        n_step = int((slack < 0.0).sum(axis=1).max())
         if n_step:
-            k = order[:, :n_step]
+            k = np.argsort(slack, axis=1, kind="stable")[:, :n_step]
             d, rr_k = dist[rows, k], rr[rows, k]
-            on = d < rr_k + closing[rows, k] * dt
+            on = slack[rows, k] < 0.0
             n = rel[rows, k] / np.maximum(d, 1e-300)[..., None]
             tol = VEL_RTOL * vmax[:, None]
             add(n, (n * u[k]).sum(-1) + (d - rr_k) / dt - tol, on, True)
@@ -432,6 +454,11 @@ def step_is_safe(
     vmax = _per_robot(max_speed, m, "max_speed")
     dt = _positive("dt", dt)
     mv = _movers(movers)
+    kernels = _kernels.load()
+    if kernels is not None and m:
+        q, u, rk = mv if mv is not None else (np.zeros((0, 2)),) * 2 + (np.zeros(0),)
+        return np.asarray(kernels.steps_safe(_c(p), _c(w), _c(r), _c(vmax), _world_edges(world),
+                                             _c(q), _c(u), _c(rk), dt))
     d = w - p[:, None, :]  # (M, P, 2) displacements
     ok = np.ones(m, dtype=bool)
     if m > 1:

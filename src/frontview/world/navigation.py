@@ -20,7 +20,7 @@ import shapely
 
 from .._validate import FloatArray, as_matrix
 from ..errors import InputShapeError, ParameterTypeError, PlanningError
-from ._geometry import ring_edges, segments_cross
+from ._geometry import EdgeIndex, ring_edges
 from .avoidance import safe_velocities
 from .region import Region
 from .roadmap import Roadmap
@@ -158,6 +158,7 @@ class Navigator:
         # conservative at corners, and would hide waypoints from robots that are fine)
         body = shapely.orient_polygons(world.free_space.buffer(-params.radius, quad_segs=8))
         self._body_edges = ring_edges(body)
+        self._sight = EdgeIndex(self._body_edges)
         self.goals = np.zeros((0, 2))
         self.paths: list[FloatArray] = []
         self.index = np.zeros(0, dtype=int)
@@ -208,7 +209,7 @@ class Navigator:
 
     def _clear(self, p: FloatArray, q: FloatArray) -> np.ndarray:
         """Whether a robot centred at p can move straight to q without touching a wall."""
-        return ~segments_cross(p, q, self._body_edges)
+        return ~self._sight.crosses(p, q)
 
     def step(self, positions: Any, *, max_speed: Any = None, movers: Any = None) -> FloatArray:
         """Safe velocities for this step; call ``set_goals`` first.

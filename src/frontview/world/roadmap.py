@@ -24,7 +24,7 @@ from scipy.sparse.csgraph import dijkstra
 
 from .._validate import FloatArray, as_points
 from ..errors import PlanningError
-from ._geometry import polygon_parts, ring_edges, segments_cross
+from ._geometry import EdgeIndex, polygon_parts, ring_edges
 from .region import Region
 
 __all__ = ["Path", "Roadmap"]
@@ -108,6 +108,7 @@ class Roadmap:
         self.clearance = float(clearance)
         self.space = space
         self._edges = ring_edges(space)
+        self._sight = EdgeIndex(self._edges)
         self.nodes = _reflex_corners(space)
         v = len(self.nodes)
         i, j = np.triu_indices(v, 1)
@@ -134,7 +135,7 @@ class Roadmap:
         touch corners exactly (paths run along walls and through corners), get
         shapely's exact ``covers``.
         """
-        out = ~segments_cross(p, q, self._edges)
+        out = ~self._sight.crosses(p, q)
         if out.any():
             same = np.all(p[out] == q[out], axis=1)
             lines = shapely.linestrings(np.stack([p[out], q[out]], axis=1))

@@ -1,0 +1,548 @@
+"""Compiled (numba) kernels of the navigator's hot loops; imported only through :mod:`._kernels`.
+
+Each kernel gives the answers of a numpy function of the world modules (the
+fallback, which tests compare it with): :func:`velocities` those of
+:func:`frontview.world.avoidance.safe_velocities`, :func:`steps_safe` of
+:func:`~frontview.world.avoidance.step_is_safe`, :func:`segments_cross` of
+:func:`frontview.world._geometry.segments_cross`. They loop over robots, and
+each robot's velocity program is solved by the incremental 2-D linear
+program of RVO2 (``linearProgram1/2``; van den Berg et al., ISRR 2009),
+exact and O(C) expected per robot, instead of enumerating its O(C^2)
+candidate optima; the rare infeasible step-safety program falls back to that
+enumeration (least worst violation), as numpy does.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+
+def _plain(*args: Any, **kwargs: Any) -> Callable[[Any], Any]:
+    return lambda fn: fn
+
+
+try:
+    import numba
+
+    njit: Any = numba.njit
+except ImportError:  # imported without numba (doctest collection): plain Python functions
+    njit = _plain
+
+_TINY = 1e-300
+
+
+@njit(cache=True)
+def _insert(keys: np.ndarray, idx: np.ndarray, n: int, cap: int, key: float, j: int) -> int:
+    """Keep the ``cap`` smallest ``(key, j)`` in ascending order (stable: j arrives ascending)."""
+    if n == cap and not key < keys[n - 1]:
+        return n
+    pos = n if n < cap else cap - 1
+    while pos > 0 and key < keys[pos - 1]:
+        if pos < cap:
+            keys[pos] = keys[pos - 1]
+            idx[pos] = idx[pos - 1]
+        pos -= 1
+    keys[pos] = key
+    idx[pos] = j
+    return n + 1 if n < cap else n
+
+
+@njit(cache=True)
+def _orca(px: float, py: float, vx: float, vy: float, rr: float, ox: float, oy: float,
+          tau: float, dt: float, share: float) -> tuple[float, float, float]:
+    """One ORCA half-plane ``a . v <= b`` (scalar :func:`avoidance._orca_lines`)."""
+    dist2 = px * px + py * py
+    r2 = rr * rr
+    if dist2 > r2:
+        wx, wy = vx - px / tau, vy - py / tau
+        w2 = wx * wx + wy * wy
+        dot1 = wx * px + wy * py
+        if dot1 < 0.0 and dot1 * dot1 > r2 * w2:
+            wlen = math.sqrt(max(w2, _TINY))
+            ux, uy = wx / wlen, wy / wlen
+            dx, dy = uy, -ux
+            s = rr / tau - wlen
+            gx, gy = s * ux, s * uy
+        else:
+            leg = math.sqrt(max(dist2 - r2, 0.0))
+            safe2 = max(dist2, _TINY)
+            if (px * wy - py * wx) > 0.0:
+                dx, dy = (px * leg - py * rr) / safe2, (px * rr + py * leg) / safe2
+            else:
+                dx, dy = -(px * leg + py * rr) / safe2, -(-px * rr + py * leg) / safe2
+            proj = vx * dx + vy * dy
+            gx, gy = proj * dx - vx, proj * dy - vy
+    else:
+        cx, cy = vx - px / dt, vy - py / dt
+        clen = math.sqrt(max(cx * cx + cy * cy, _TINY))
+        ucx, ucy = cx / clen, cy / clen
+        dx, dy = ucy, -ucx
+        s = rr / dt - clen
+        gx, gy = s * ucx, s * ucy
+    ptx, pty = ox + share * gx, oy + share * gy
+    ax, ay = dy, -dx
+    return ax, ay, ax * ptx + ay * pty
+
+
+@njit(cache=True)
+def _on_line(a: np.ndarray, b: np.ndarray, i: int, vmax: float, vpx: float, vpy: float,
+             tol: float) -> tuple[bool, float, float, int]:
+    """RVO2's linearProgram1: the point of line i nearest vp inside the disc and lines < i.
+
+    Also says what holds the point: -1 nothing else (the projection of vp), j >= 0
+    line j, -2 / -3 the speed circle (ahead / behind along the line), -4 nothing exact
+    (lines within tol of each other).
+    """
+    ax, ay = a[i, 0], a[i, 1]
+    na = math.sqrt(ax * ax + ay * ay)
+    fx, fy = b[i] * ax / (na * na), b[i] * ay / (na * na)
+    ux, uy = -ay / na, ax / na
+    off = abs(b[i]) / na
+    if off > vmax + tol:
+        return False, 0.0, 0.0, -4
+    half = math.sqrt(max(vmax * vmax - off * off, 0.0))
+    lo, hi = -half, half
+    lo_by, hi_by = -3, -2
+    for j in range(i):
+        den = a[j, 0] * ux + a[j, 1] * uy
+        num = b[j] - (a[j, 0] * fx + a[j, 1] * fy)
+        if abs(den) <= 1e-12:
+            if num < -tol:
+                return False, 0.0, 0.0, -4
+            continue
+        t = num / den
+        if den > 0.0:
+            if t < hi:
+                hi, hi_by = t, j
+        elif t > lo:
+            lo, lo_by = t, j
+        if lo > hi + tol:
+            return False, 0.0, 0.0, -4
+    t = ux * (vpx - fx) + uy * (vpy - fy)
+    by = -1
+    if lo > hi:
+        t, by = 0.5 * (lo + hi), -4
+    elif t < lo:
+        t, by = lo, lo_by
+    elif t > hi:
+        t, by = hi, hi_by
+    return True, fx + t * ux, fy + t * uy, by
+
+
+@njit(cache=True)
+def _as_enumerated(a: np.ndarray, b: np.ndarray, i: int, by: int, vmax: float, vpx: float,
+                   vpy: float) -> tuple[float, float]:
+    """The optimum on line i held by ``by`` (see _on_line), by the enumeration's formula.
+
+    The same point as the line program's, rounded as :func:`avoidance._closest_feasible`
+    rounds it, so that both paths give the same bits where they pick the same optimum.
+    """
+    ax, ay, bi = a[i, 0], a[i, 1], b[i]
+    if by == -1:
+        g = ax * vpx + ay * vpy - bi
+        return vpx - g * ax, vpy - g * ay
+    if by == -2 or by == -3:
+        hh = math.sqrt(max(vmax * vmax - bi * bi, 0.0))
+        sign = 1.0 if by == -2 else -1.0
+        return bi * ax + sign * (hh * -ay), bi * ay + sign * (hh * ax)
+    lo, hi = min(i, by), max(i, by)
+    det = a[lo, 0] * a[hi, 1] - a[lo, 1] * a[hi, 0]
+    return ((b[lo] * a[hi, 1] - b[hi] * a[lo, 1]) / det,
+            (a[lo, 0] * b[hi] - a[hi, 0] * b[lo]) / det)
+
+
+@njit(cache=True)
+def _worst(a: np.ndarray, b: np.ndarray, c: int, vmax: float, x: float, y: float) -> float:
+    """The candidate test of the enumeration: the largest violation, speed circle included."""
+    worst = -np.inf
+    for i in range(c):
+        worst = max(worst, x * a[i, 0] + y * a[i, 1] - b[i])
+    return max(worst, math.hypot(x, y) - vmax)
+
+
+@njit(cache=True)
+def _program(a: np.ndarray, b: np.ndarray, c: int, vmax: float, vpx: float, vpy: float,
+             tol: float) -> tuple[bool, float, float]:
+    """RVO2's linearProgram2: nearest point to vp in the disc and the first c half-planes."""
+    speed = math.hypot(vpx, vpy)
+    clip = min(1.0, vmax / max(speed, _TINY))
+    x, y = vpx * clip, vpy * clip
+    last, held = -1, -1
+    for i in range(c):
+        ax, ay = a[i, 0], a[i, 1]
+        if ax * x + ay * y - b[i] > 0.0:
+            if ax * ax + ay * ay < 1e-24:  # a zero normal: 0 <= b or nothing
+                if b[i] < -tol:
+                    return False, x, y
+                continue
+            ok, nx, ny, by = _on_line(a, b, i, vmax, vpx, vpy, tol)
+            if not ok:
+                return False, x, y
+            x, y, last, held = nx, ny, i, by
+    if last >= 0 and held != -4 and abs(a[last, 0] ** 2 + a[last, 1] ** 2 - 1.0) < 1e-12:
+        ex, ey = _as_enumerated(a, b, last, held, vmax, vpx, vpy)
+        if _worst(a, b, c, vmax, ex, ey) <= tol:
+            x, y = ex, ey
+    return _worst(a, b, c, vmax, x, y) <= tol, x, y
+
+
+@njit(cache=True)
+def _least_violation(a: np.ndarray, b: np.ndarray, c: int, vmax: float, vpx: float,
+                     vpy: float, tol: float) -> tuple[float, float]:
+    """The enumeration of :func:`avoidance._closest_feasible`, for one robot, in its order."""
+    n = 2 + 3 * c + c * (c - 1) // 2
+    cand = np.empty((n, 2))
+    valid = np.zeros(n, dtype=np.bool_)
+    speed = math.hypot(vpx, vpy)
+    clip = min(1.0, vmax / max(speed, _TINY))
+    cand[0, 0], cand[0, 1] = vpx * clip, vpy * clip
+    cand[1, 0], cand[1, 1] = 0.0, 0.0
+    valid[0] = valid[1] = True
+    for i in range(c):
+        ax, ay, bi = a[i, 0], a[i, 1], b[i]
+        g = ax * vpx + ay * vpy - bi
+        cand[2 + i, 0], cand[2 + i, 1] = vpx - g * ax, vpy - g * ay
+        valid[2 + i] = True
+        h2 = vmax * vmax - bi * bi
+        hh = math.sqrt(max(h2, 0.0))
+        fx, fy = bi * ax, bi * ay
+        cand[2 + c + i, 0], cand[2 + c + i, 1] = fx + hh * -ay, fy + hh * ax
+        cand[2 + 2 * c + i, 0], cand[2 + 2 * c + i, 1] = fx - hh * -ay, fy - hh * ax
+        valid[2 + c + i] = valid[2 + 2 * c + i] = h2 >= 0.0
+    k = 2 + 3 * c
+    for i in range(c):
+        for j in range(i + 1, c):
+            det = a[i, 0] * a[j, 1] - a[i, 1] * a[j, 0]
+            if abs(det) > 1e-9:
+                cand[k, 0] = (b[i] * a[j, 1] - b[j] * a[i, 1]) / det
+                cand[k, 1] = (a[i, 0] * b[j] - a[j, 0] * b[i]) / det
+                valid[k] = True
+            k += 1
+    best_cost, best = np.inf, -1
+    least, fallback = np.inf, 0
+    for k in range(n):
+        if not valid[k]:
+            continue
+        x, y = cand[k, 0], cand[k, 1]
+        lines = -np.inf
+        for i in range(c):
+            lines = max(lines, x * a[i, 0] + y * a[i, 1] - b[i])
+        over = math.hypot(x, y) - vmax
+        if max(lines, over) <= tol:
+            cost = (x - vpx) ** 2 + (y - vpy) ** 2
+            if cost < best_cost:
+                best_cost, best = cost, k
+        if over <= tol and lines < least:
+            least, fallback = lines, k
+    pick = best if best >= 0 else fallback
+    return cand[pick, 0], cand[pick, 1]
+
+
+@njit(cache=True)
+def _closest_on_edge(px: float, py: float, edges: np.ndarray, e: int) -> tuple[float, float, float]:
+    """Closest point of edge e to (px, py) and its distance (as closest_points_on_segments)."""
+    ax, ay = edges[e, 0, 0], edges[e, 0, 1]
+    ex, ey = edges[e, 1, 0] - ax, edges[e, 1, 1] - ay
+    len2 = max(ex * ex + ey * ey, _TINY)
+    t = min(max(((px - ax) * ex + (py - ay) * ey) / len2, 0.0), 1.0)
+    cx, cy = ax + t * ex, ay + t * ey
+    return cx, cy, math.hypot(cx - px, cy - py)
+
+
+@njit(cache=True)
+def _box_far(px: float, py: float, edges: np.ndarray, e: int, far: float) -> bool:
+    """Whether edge e's bounding box is farther than ``far`` from (px, py) along x or y."""
+    ax, bx = edges[e, 0, 0], edges[e, 1, 0]
+    ay, by = edges[e, 0, 1], edges[e, 1, 1]
+    return (px < min(ax, bx) - far or px > max(ax, bx) + far
+            or py < min(ay, by) - far or py > max(ay, by) + far)
+
+
+@njit(cache=True)
+def velocities(p: np.ndarray, vp: np.ndarray, vc: np.ndarray, r: np.ndarray, vmax: np.ndarray,
+               edges: np.ndarray, q: np.ndarray, u: np.ndarray, rk: np.ndarray, dt: float,
+               tau: float, tau_obs: float, max_neighbors: int, max_edges: int,
+               rtol: float) -> np.ndarray:
+    """:func:`avoidance.safe_velocities` for validated arrays (see there)."""
+    m, n_edges, n_mov = p.shape[0], edges.shape[0], q.shape[0]
+    out = np.empty((m, 2))
+    cap = 2 * (m + n_edges + n_mov) + 2
+    a = np.empty((cap, 2))
+    b = np.empty(cap)
+    hard = np.empty(cap, dtype=np.bool_)
+    ha = np.empty((cap, 2))
+    hb = np.empty(cap)
+    keys = np.empty(cap)
+    idx = np.empty(cap, dtype=np.int64)
+    n_orca = min(max_neighbors, m - 1)
+    n_obs = min(max_edges, n_edges)
+    n_morca = min(max_neighbors, n_mov)
+    okeys = np.empty(max(n_orca, n_obs, n_morca, 1))
+    oidx = np.empty(max(n_orca, n_obs, n_morca, 1), dtype=np.int64)
+    ex_x = np.empty(n_edges)
+    ex_y = np.empty(n_edges)
+    ex_d = np.empty(n_edges)
+    r_top = r.max()
+    v_top = vmax.max()
+    for i in range(m):
+        pix, piy, ri, vi = p[i, 0], p[i, 1], r[i], vmax[i]
+        tol = rtol * vi
+        c = 0
+        # robots: step safety for all within reach (in order of slack), ORCA for the nearest
+        nk = 0
+        no = 0
+        # beyond both reaches a neighbour has no half-plane (nor a place among the ORCA
+        # neighbours that are within reach): skip it on the squared distance
+        far = (ri + r_top + (vi + v_top) * max(dt, tau)) * (1.0 + 1e-9)
+        for j in range(m):
+            if j == i:
+                continue
+            dx, dy = p[j, 0] - pix, p[j, 1] - piy
+            if dx * dx + dy * dy > far * far:
+                continue
+            d = math.hypot(dx, dy)
+            reach = ri + r[j] + (vi + vmax[j]) * dt
+            if d < reach:
+                nk = _insert(keys, idx, nk, cap, d - reach, j)
+            if n_orca > 0:
+                no = _insert(okeys, oidx, no, n_orca, d, j)
+        for s in range(nk):
+            j = idx[s]
+            dx, dy = p[j, 0] - pix, p[j, 1] - piy
+            d = math.hypot(dx, dy)
+            dd = max(d, _TINY)
+            a[c, 0], a[c, 1] = dx / dd, dy / dd
+            b[c] = (d - (ri + r[j])) / (2.0 * dt) - tol
+            hard[c] = True
+            c += 1
+        for s in range(no):
+            j = oidx[s]
+            if okeys[s] < ri + r[j] + (vi + vmax[j]) * tau:
+                ax, ay, bb = _orca(p[j, 0] - pix, p[j, 1] - piy, vc[i, 0] - vc[j, 0],
+                                   vc[i, 1] - vc[j, 1], ri + r[j], vc[i, 0], vc[i, 1],
+                                   tau, dt, 0.5)
+                a[c, 0], a[c, 1], b[c] = ax, ay, bb
+                hard[c] = False
+                c += 1
+        # wall edges: step safety within reach (nearest first), ORCA for the nearest
+        nk = 0
+        no = 0
+        reach = ri + vi * dt
+        far = (ri + vi * max(dt, tau_obs)) * (1.0 + 1e-9)
+        for e in range(n_edges):
+            if _box_far(pix, piy, edges, e, far):
+                continue
+            cx, cy, d = _closest_on_edge(pix, piy, edges, e)
+            ex_x[e], ex_y[e], ex_d[e] = cx, cy, d
+            if d < reach:
+                nk = _insert(keys, idx, nk, cap, d, e)
+            if n_obs > 0:
+                no = _insert(okeys, oidx, no, n_obs, d, e)
+        for s in range(nk):
+            e = idx[s]
+            d = ex_d[e]
+            dd = max(d, _TINY)
+            a[c, 0], a[c, 1] = (ex_x[e] - pix) / dd, (ex_y[e] - piy) / dd
+            b[c] = (d - ri) / dt - tol
+            hard[c] = True
+            c += 1
+        reach_obs = ri + vi * tau_obs
+        for s in range(no):
+            e = oidx[s]
+            d = ex_d[e]
+            if d < reach_obs:
+                dd = max(d, _TINY)
+                a[c, 0], a[c, 1] = (ex_x[e] - pix) / dd, (ex_y[e] - piy) / dd
+                b[c] = (d - ri) / tau_obs
+                hard[c] = False
+                c += 1
+        # movers: they do not react, the robot takes all of the avoidance
+        nk = 0
+        no = 0
+        for k in range(n_mov):
+            dx, dy = q[k, 0] - pix, q[k, 1] - piy
+            d = math.hypot(dx, dy)
+            reach = ri + rk[k] + (vi + math.hypot(u[k, 0], u[k, 1])) * dt
+            if d < reach:
+                nk = _insert(keys, idx, nk, cap, d - reach, k)
+            if n_morca > 0:
+                no = _insert(okeys, oidx, no, n_morca, d, k)
+        for s in range(nk):
+            k = idx[s]
+            dx, dy = q[k, 0] - pix, q[k, 1] - piy
+            d = math.hypot(dx, dy)
+            dd = max(d, _TINY)
+            nx, ny = dx / dd, dy / dd
+            a[c, 0], a[c, 1] = nx, ny
+            b[c] = (nx * u[k, 0] + ny * u[k, 1]) + (d - (ri + rk[k])) / dt - tol
+            hard[c] = True
+            c += 1
+        for s in range(no):
+            k = oidx[s]
+            reach = ri + rk[k] + (vi + math.hypot(u[k, 0], u[k, 1])) * tau_obs
+            if okeys[s] < reach:
+                ax, ay, bb = _orca(q[k, 0] - pix, q[k, 1] - piy, vc[i, 0] - u[k, 0],
+                                   vc[i, 1] - u[k, 1], ri + rk[k], vc[i, 0], vc[i, 1],
+                                   tau_obs, dt, 1.0)
+                a[c, 0], a[c, 1], b[c] = ax, ay, bb
+                hard[c] = False
+                c += 1
+        vpx, vpy = vp[i, 0], vp[i, 1]
+        ok, x, y = _program(a, b, c, vi, vpx, vpy, tol)
+        if not ok:  # ORCA over-constrains this robot: step safety alone decides
+            h = 0
+            for s in range(c):
+                if hard[s]:
+                    ha[h, 0], ha[h, 1], hb[h] = a[s, 0], a[s, 1], b[s]
+                    h += 1
+            ok, x, y = _program(ha, hb, h, vi, vpx, vpy, tol)
+            if not ok:
+                x, y = _least_violation(ha, hb, h, vi, vpx, vpy, tol)
+        out[i, 0], out[i, 1] = x, y
+    return out
+
+
+@njit(cache=True)
+def steps_safe(p: np.ndarray, w: np.ndarray, r: np.ndarray, vmax: np.ndarray,
+               edges: np.ndarray, q: np.ndarray, u: np.ndarray, rk: np.ndarray,
+               dt: float) -> np.ndarray:
+    """:func:`avoidance.step_is_safe` for validated arrays (see there)."""
+    m, n_pts = p.shape[0], w.shape[1]
+    ok = np.ones(m, dtype=np.bool_)
+    r_top, v_top = r.max(), vmax.max()
+    for i in range(m):
+        pix, piy, ri, vi = p[i, 0], p[i, 1], r[i], vmax[i]
+        safe = True
+        far = (ri + r_top + (vi + v_top) * dt) * (1.0 + 1e-9)
+        for j in range(m):
+            if j == i or not safe:
+                continue
+            dx, dy = p[j, 0] - pix, p[j, 1] - piy
+            if dx * dx + dy * dy > far * far:
+                continue
+            d = math.hypot(dx, dy)
+            rr = ri + r[j]
+            if d < rr + (vi + vmax[j]) * dt:
+                dd = max(d, _TINY)
+                nx, ny = dx / dd, dy / dd
+                rhs = 0.5 * (d - rr) + 1e-12
+                for k in range(n_pts):
+                    if nx * (w[i, k, 0] - pix) + ny * (w[i, k, 1] - piy) > rhs:
+                        safe = False
+        reach = ri + vi * dt
+        for e in range(edges.shape[0]):
+            if not safe:
+                break
+            if _box_far(pix, piy, edges, e, reach * (1.0 + 1e-9)):
+                continue
+            cx, cy, d = _closest_on_edge(pix, piy, edges, e)
+            if d < reach:
+                dd = max(d, _TINY)
+                nx, ny = (cx - pix) / dd, (cy - piy) / dd
+                rhs = d - ri + 1e-12
+                for k in range(n_pts):
+                    if nx * (w[i, k, 0] - pix) + ny * (w[i, k, 1] - piy) > rhs:
+                        safe = False
+        for k in range(q.shape[0]):
+            if not safe:
+                break
+            dx, dy = q[k, 0] - pix, q[k, 1] - piy
+            d = math.hypot(dx, dy)
+            rr = ri + rk[k]
+            if d < rr + (vi + math.hypot(u[k, 0], u[k, 1])) * dt:
+                dd = max(d, _TINY)
+                nx, ny = dx / dd, dy / dd
+                rhs = d - rr + 1e-12
+                nu = dt * (nx * u[k, 0] + ny * u[k, 1])
+                for s in range(n_pts):
+                    if nx * (w[i, s, 0] - pix) + ny * (w[i, s, 1] - piy) - nu > rhs:
+                        safe = False
+        ok[i] = safe
+    return ok
+
+
+@njit(cache=True)
+def edge_grid(edges: np.ndarray, x0: float, y0: float, cell: float, nx: int,
+              ny: int) -> tuple[np.ndarray, np.ndarray]:
+    """Edges bucketed by the grid cells their bounding boxes touch: CSR ``(start, items)``."""
+    count = np.zeros(nx * ny + 1, dtype=np.int64)
+    for pass_ in range(2):
+        if pass_ == 1:
+            for c in range(nx * ny):
+                count[c + 1] += count[c]
+            items = np.empty(count[nx * ny], dtype=np.int64)
+            fill = count[:-1].copy()
+        for e in range(edges.shape[0]):
+            lox = min(edges[e, 0, 0], edges[e, 1, 0])
+            hix = max(edges[e, 0, 0], edges[e, 1, 0])
+            loy = min(edges[e, 0, 1], edges[e, 1, 1])
+            hiy = max(edges[e, 0, 1], edges[e, 1, 1])
+            i0 = min(max(math.floor((lox - x0) / cell), 0), nx - 1)
+            i1 = min(max(math.floor((hix - x0) / cell), 0), nx - 1)
+            j0 = min(max(math.floor((loy - y0) / cell), 0), ny - 1)
+            j1 = min(max(math.floor((hiy - y0) / cell), 0), ny - 1)
+            for gi in range(i0, i1 + 1):
+                for gj in range(j0, j1 + 1):
+                    if pass_ == 0:
+                        count[gi * ny + gj + 1] += 1
+                    else:
+                        items[fill[gi * ny + gj]] = e
+                        fill[gi * ny + gj] += 1
+    return count, items
+
+
+@njit(cache=True)
+def _cross(px: float, py: float, qx: float, qy: float, edges: np.ndarray, e: int) -> bool:
+    """The proper-crossing test of :func:`_geometry.segments_cross`, same arithmetic."""
+    ax, ay = edges[e, 0, 0], edges[e, 0, 1]
+    bx, by = edges[e, 1, 0], edges[e, 1, 1]
+    ex, ey = bx - ax, by - ay
+    o1 = (py - ay) * ex - (px - ax) * ey
+    o2 = (qy - ay) * ex - (qx - ax) * ey
+    if not o1 * o2 < 0.0:
+        return False
+    dx, dy = qx - px, qy - py
+    o3 = (ay - py) * dx - (ax - px) * dy
+    o4 = (by - py) * dx - (bx - px) * dy
+    return o3 * o4 < 0.0
+
+
+@njit(cache=True)
+def segments_cross(p: np.ndarray, q: np.ndarray, edges: np.ndarray, start: np.ndarray,
+                   items: np.ndarray, x0: float, y0: float, cell: float, nx: int,
+                   ny: int) -> np.ndarray:
+    """:func:`_geometry.segments_cross` over the edges of the grid cells each segment passes."""
+    n = p.shape[0]
+    out = np.zeros(n, dtype=np.bool_)
+    half_diag = 0.5 * cell * math.sqrt(2.0) * (1.0 + 1e-9) + 1e-12
+    for s in range(n):
+        px, py, qx, qy = p[s, 0], p[s, 1], q[s, 0], q[s, 1]
+        i0 = min(max(math.floor((min(px, qx) - x0) / cell), 0), nx - 1)
+        i1 = min(max(math.floor((max(px, qx) - x0) / cell), 0), nx - 1)
+        j0 = min(max(math.floor((min(py, qy) - y0) / cell), 0), ny - 1)
+        j1 = min(max(math.floor((max(py, qy) - y0) / cell), 0), ny - 1)
+        dx, dy = qx - px, qy - py
+        length = math.hypot(dx, dy)
+        hit = False
+        for gi in range(i0, i1 + 1):
+            if hit:
+                break
+            for gj in range(j0, j1 + 1):
+                if length > 0.0:  # skip cells the segment's line passes far from
+                    cx = x0 + (gi + 0.5) * cell
+                    cy = y0 + (gj + 0.5) * cell
+                    if abs((cx - px) * dy - (cy - py) * dx) > half_diag * length:
+                        continue
+                c = gi * ny + gj
+                for t in range(start[c], start[c + 1]):
+                    if _cross(px, py, qx, qy, edges, items[t]):
+                        hit = True
+                        break
+                if hit:
+                    break
+        out[s] = hit
+    return out
