@@ -136,3 +136,28 @@ def test_the_cli_does_not_import_numba():
             if line.startswith("import time:")]
     assert "frontview.cli" in mods or "frontview.__main__" in mods
     assert not any(m.split(".")[0] in ("numba", "llvmlite") for m in mods)
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.integers(0, 100_000))
+def test_surely_inside_only_claims_what_shapely_confirms(seed):
+    import shapely
+
+    from frontview.world.roadmap import Roadmap
+
+    region = random_region(seed)
+    roadmap = Roadmap(region, 0.1)
+    rng = np.random.default_rng(seed)
+    pts = region.nearest_free(rng.uniform(-1, 13, (400, 2)), clearance=0.1)
+    nodes = roadmap.nodes[rng.integers(0, max(len(roadmap.nodes), 1), 200)] if len(
+        roadmap.nodes) else pts[:200]
+    p = np.concatenate([pts[:200], nodes])
+    q = np.concatenate([pts[200:], pts[:200]])
+    index = roadmap._sight
+    clear = ~index.crosses(p, q)
+    sure = index.surely_inside(p[clear], q[clear])
+    covered = shapely.covers(roadmap.space, shapely.linestrings(np.stack([p, q], axis=1)))
+    assert covered[clear][sure].all()
+    assert sure.sum() > 0.5 * covered.sum()  # most visible pairs skip shapely
+    # and the roadmap's answers are shapely's
+    np.testing.assert_array_equal(roadmap._visible(p, q), covered)

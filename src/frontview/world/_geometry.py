@@ -157,17 +157,18 @@ class EdgeIndex:
     def __init__(self, edges: FloatArray) -> None:
         self.edges = np.array(edges, dtype=np.float64, order="C").reshape(-1, 2, 2)
         self._grid: tuple[Any, ...] | None = None
+        self._eps = 0.0
 
     def __repr__(self) -> str:
         return f"EdgeIndex(n_edges={len(self.edges)})"
 
-    def crosses(self, p: FloatArray, q: FloatArray) -> np.ndarray:
-        """Whether each segment ``p[i] -> q[i]`` properly crosses an edge, shape (N,)."""
+    def _kernels(self) -> Any:
+        """The kernel module with the grid built, or None."""
         from . import _kernels
 
         kernels = _kernels.load()
-        if kernels is None or not len(self.edges) or not len(p):
-            return segments_cross(p, q, self.edges)
+        if kernels is None or not len(self.edges):
+            return None
         if self._grid is None:
             lo = self.edges.reshape(-1, 2).min(axis=0)
             hi = self.edges.reshape(-1, 2).max(axis=0)
@@ -176,9 +177,29 @@ class EdgeIndex:
             nx, ny = (max(1, math.ceil(float(x) / cell)) for x in (hi - lo) + 1e-12)
             start, items = kernels.edge_grid(self.edges, float(lo[0]), float(lo[1]), cell, nx, ny)
             self._grid = (start, items, float(lo[0]), float(lo[1]), cell, nx, ny)
+            self._eps = 1e-9 * max(side, 1.0)
+        return kernels
+
+    def crosses(self, p: FloatArray, q: FloatArray) -> np.ndarray:
+        """Whether each segment ``p[i] -> q[i]`` properly crosses an edge, shape (N,)."""
+        kernels = self._kernels()
+        if kernels is None or not len(p):
+            return segments_cross(p, q, self.edges)
         return np.asarray(kernels.segments_cross(
             np.ascontiguousarray(p, dtype=np.float64), np.ascontiguousarray(q, dtype=np.float64),
             self.edges, *self._grid))
+
+    def surely_inside(self, p: FloatArray, q: FloatArray) -> np.ndarray:
+        """For segments that cross no edge, with both ends in the closed region the edges bound:
+        True where the segment surely lies in it (no edge or vertex near it, its midpoint
+        inside), False where only an exact test can tell. All False without the kernels.
+        """
+        kernels = self._kernels()
+        if kernels is None or not len(p):
+            return np.zeros(len(p), dtype=bool)
+        return np.asarray(kernels.surely_inside(
+            np.ascontiguousarray(p, dtype=np.float64), np.ascontiguousarray(q, dtype=np.float64),
+            self.edges, *self._grid, self._eps))
 
 
 def ring_edges(geom: BaseGeometry) -> FloatArray:

@@ -546,3 +546,92 @@ def segments_cross(p: np.ndarray, q: np.ndarray, edges: np.ndarray, start: np.nd
                     break
         out[s] = hit
     return out
+
+
+@njit(cache=True)
+def _near_segment(vx: float, vy: float, px: float, py: float, qx: float, qy: float,
+                  eps: float) -> bool:
+    """Whether (vx, vy) is within eps of segment p -> q but is neither of its ends."""
+    if (vx == px and vy == py) or (vx == qx and vy == qy):
+        return False
+    ex, ey = qx - px, qy - py
+    len2 = ex * ex + ey * ey
+    if abs((vx - px) * ey - (vy - py) * ex) > eps * math.sqrt(len2) * (1.0 + 1e-9):
+        return False  # farther than eps from the segment's line
+    t = 0.0 if len2 <= 0.0 else min(max(((vx - px) * ex + (vy - py) * ey) / len2, 0.0), 1.0)
+    return math.hypot(px + t * ex - vx, py + t * ey - vy) <= eps
+
+
+@njit(cache=True)
+def surely_inside(p: np.ndarray, q: np.ndarray, edges: np.ndarray, start: np.ndarray,
+                  items: np.ndarray, x0: float, y0: float, cell: float, nx: int, ny: int,
+                  eps: float) -> np.ndarray:
+    """Segments (ends in the closed region, no proper crossing) that surely lie in the region.
+
+    Such a segment lies in it when no vertex is within eps of it (but at its ends) and its
+    midpoint is more than eps from every edge and inside (even-odd rule over the rings):
+    then its open part meets no edge, so it stays on the midpoint's side. The rest is
+    left for an exact test (False here).
+    """
+    n = p.shape[0]
+    out = np.zeros(n, dtype=np.bool_)
+    stamp = np.full(edges.shape[0], -1, dtype=np.int64)
+    reach = 0.5 * cell * math.sqrt(2.0) * (1.0 + 1e-9) + eps + 1e-12
+    for s in range(n):
+        px, py, qx, qy = p[s, 0], p[s, 1], q[s, 0], q[s, 1]
+        dx, dy = qx - px, qy - py
+        length = math.hypot(dx, dy)
+        i0 = min(max(math.floor((min(px, qx) - eps - x0) / cell), 0), nx - 1)
+        i1 = min(max(math.floor((max(px, qx) + eps - x0) / cell), 0), nx - 1)
+        j0 = min(max(math.floor((min(py, qy) - eps - y0) / cell), 0), ny - 1)
+        j1 = min(max(math.floor((max(py, qy) + eps - y0) / cell), 0), ny - 1)
+        clear = True
+        for gi in range(i0, i1 + 1):
+            if not clear:
+                break
+            for gj in range(j0, j1 + 1):
+                if length > 0.0:
+                    cx = x0 + (gi + 0.5) * cell
+                    cy = y0 + (gj + 0.5) * cell
+                    if abs((cx - px) * dy - (cy - py) * dx) > reach * length:
+                        continue
+                c = gi * ny + gj
+                for t in range(start[c], start[c + 1]):
+                    e = items[t]
+                    if (_near_segment(edges[e, 0, 0], edges[e, 0, 1], px, py, qx, qy, eps)
+                            or _near_segment(edges[e, 1, 0], edges[e, 1, 1], px, py, qx, qy,
+                                             eps)):
+                        clear = False
+                        break
+                if not clear:
+                    break
+        if not clear:
+            continue
+        mx, my = 0.5 * (px + qx), 0.5 * (py + qy)
+        # no edge within eps of the midpoint (its cell and the neighbours)
+        ci = min(max(math.floor((mx - x0) / cell), 0), nx - 1)
+        cj = min(max(math.floor((my - y0) / cell), 0), ny - 1)
+        for gi in range(max(ci - 1, 0), min(ci + 2, nx)):
+            for gj in range(max(cj - 1, 0), min(cj + 2, ny)):
+                c = gi * ny + gj
+                for t in range(start[c], start[c + 1]):
+                    if _closest_on_edge(mx, my, edges, items[t])[2] <= eps:
+                        clear = False
+        if not clear:
+            continue
+        # even-odd along the ray to +x: the edges of the cells right of the midpoint, once each
+        inside = False
+        for gi in range(ci, nx):
+            c = gi * ny + cj
+            for t in range(start[c], start[c + 1]):
+                e = items[t]
+                if stamp[e] == s:
+                    continue
+                stamp[e] = s
+                ay, by = edges[e, 0, 1], edges[e, 1, 1]
+                if (ay > my) != (by > my):
+                    ax, bx = edges[e, 0, 0], edges[e, 1, 0]
+                    if mx < ax + (my - ay) * (bx - ax) / (by - ay):
+                        inside = not inside
+        out[s] = inside
+    return out

@@ -133,16 +133,24 @@ class Roadmap:
 
         The numpy crossing test rejects most blocked pairs; the rest, which can
         touch corners exactly (paths run along walls and through corners), get
-        shapely's exact ``covers``.
+        shapely's exact ``covers``, but for those the compiled kernels find
+        clear of every edge and vertex by a margin.
         """
         out = ~self._sight.crosses(p, q)
         if out.any():
-            same = np.all(p[out] == q[out], axis=1)
-            lines = shapely.linestrings(np.stack([p[out], q[out]], axis=1))
+            # clear of every edge and vertex by a margin: in the space without asking shapely
+            exact = out.copy()
+            exact[out] = ~self._sight.surely_inside(p[out], q[out])
+        else:
+            exact = out
+        if exact.any():
+            same = np.all(p[exact] == q[exact], axis=1)
+            lines = shapely.linestrings(np.stack([p[exact], q[exact]], axis=1))
             ok = shapely.covers(self.space, lines)
             if same.any():
-                ok[same] = shapely.intersects_xy(self.space, p[out][same, 0], p[out][same, 1])
-            out[out] = ok
+                ok[same] = shapely.intersects_xy(self.space, p[exact][same, 0],
+                                                 p[exact][same, 1])
+            out[exact] = ok
         return out
 
     def shortest_path(self, start: Any, goal: Any) -> Path:
@@ -180,16 +188,27 @@ class Roadmap:
         # would return): only the others need the graph, which is what a robot tracking a
         # goal that moves a little every step saves
         direct = self._visible(s, g)
-        chains: list[list[int] | None] = [[] if ok else None for ok in direct]
+        paths: list[Path | None] = [None] * m
+        if direct.any():  # start (its nearest point with clearance), goal: no node between
+            which = np.flatnonzero(direct)
+            pts = np.stack([s0[which], s[which], g[which]], axis=1)
+            keep = np.ones((len(which), 3), dtype=bool)
+            keep[:, 0] = np.any(s[which] != s0[which], axis=1)
+            keep[:, 2] = np.any(g[which] != s[which], axis=1)
+            legs = np.hypot(*np.diff(pts, axis=1).transpose(2, 0, 1))
+            lengths = np.where(keep[:, 0], legs[:, 0], 0.0) + np.where(keep[:, 2], legs[:, 1],
+                                                                       0.0)
+            for row, i in enumerate(which.tolist()):
+                paths[i] = Path(pts[row][keep[row]], float(lengths[row]), True)
+        chains: list[list[int] | None] = [None] * m
         rest = np.flatnonzero(~direct)
         if rest.size:
             for r, nodes in zip(rest.tolist(), self._chains(s[rest], g[rest]), strict=True):
                 chains[r] = nodes
-        paths = []
-        for i in range(m):
+        for i in rest.tolist():
             chain = chains[i]
             if chain is None:
-                paths.append(Path(s0[i][None].copy(), math.inf, False))
+                paths[i] = Path(s0[i][None].copy(), math.inf, False)
                 continue
             pts = np.concatenate([s[None, i], self.nodes[chain], g[None, i]])
             if not np.array_equal(s[i], s0[i]):
@@ -198,8 +217,8 @@ class Roadmap:
             keep[1:] = np.any(pts[1:] != pts[:-1], axis=1)
             pts = pts[keep]
             length = float(np.hypot(*np.diff(pts, axis=0).T).sum())
-            paths.append(Path(pts, length, True))
-        return paths
+            paths[i] = Path(pts, length, True)
+        return [path for path in paths if path is not None]
 
     def _chains(self, s: FloatArray, g: FloatArray) -> list[list[int] | None]:
         """Roadmap nodes on the shortest path of each start-goal pair (None: unreachable)."""
