@@ -162,8 +162,8 @@ class EdgeIndex:
     def __repr__(self) -> str:
         return f"EdgeIndex(n_edges={len(self.edges)})"
 
-    def _kernels(self) -> Any:
-        """The kernel module with the grid built, or None."""
+    def kernels(self) -> tuple[Any, tuple[Any, ...]] | None:
+        """The kernel module and the grid arguments of its kernels, or None (numpy)."""
         from . import _kernels
 
         kernels = _kernels.load()
@@ -178,28 +178,28 @@ class EdgeIndex:
             start, items = kernels.edge_grid(self.edges, float(lo[0]), float(lo[1]), cell, nx, ny)
             self._grid = (start, items, float(lo[0]), float(lo[1]), cell, nx, ny)
             self._eps = 1e-9 * max(side, 1.0)
-        return kernels
+        return kernels, self._grid
 
     def crosses(self, p: FloatArray, q: FloatArray) -> np.ndarray:
         """Whether each segment ``p[i] -> q[i]`` properly crosses an edge, shape (N,)."""
-        kernels = self._kernels()
-        if kernels is None or not len(p):
+        fast = self.kernels()
+        if fast is None or not len(p):
             return segments_cross(p, q, self.edges)
-        return np.asarray(kernels.segments_cross(
+        return np.asarray(fast[0].segments_cross(
             np.ascontiguousarray(p, dtype=np.float64), np.ascontiguousarray(q, dtype=np.float64),
-            self.edges, *self._grid))
+            self.edges, *fast[1]))
 
     def surely_inside(self, p: FloatArray, q: FloatArray) -> np.ndarray:
         """For segments that cross no edge, with both ends in the closed region the edges bound:
         True where the segment surely lies in it (no edge or vertex near it, its midpoint
         inside), False where only an exact test can tell. All False without the kernels.
         """
-        kernels = self._kernels()
-        if kernels is None or not len(p):
+        fast = self.kernels()
+        if fast is None or not len(p):
             return np.zeros(len(p), dtype=bool)
-        return np.asarray(kernels.surely_inside(
+        return np.asarray(fast[0].surely_inside(
             np.ascontiguousarray(p, dtype=np.float64), np.ascontiguousarray(q, dtype=np.float64),
-            self.edges, *self._grid, self._eps))
+            self.edges, *fast[1], self._eps))
 
 
 def ring_edges(geom: BaseGeometry) -> FloatArray:

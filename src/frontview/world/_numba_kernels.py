@@ -512,40 +512,72 @@ def _cross(px: float, py: float, qx: float, qy: float, edges: np.ndarray, e: int
 
 
 @njit(cache=True)
+def _hits(px: float, py: float, qx: float, qy: float, edges: np.ndarray, start: np.ndarray,
+          items: np.ndarray, x0: float, y0: float, cell: float, nx: int, ny: int) -> bool:
+    """Whether segment p -> q properly crosses an edge of the cells it passes."""
+    i0 = min(max(math.floor((min(px, qx) - x0) / cell), 0), nx - 1)
+    i1 = min(max(math.floor((max(px, qx) - x0) / cell), 0), nx - 1)
+    j0 = min(max(math.floor((min(py, qy) - y0) / cell), 0), ny - 1)
+    j1 = min(max(math.floor((max(py, qy) - y0) / cell), 0), ny - 1)
+    dx, dy = qx - px, qy - py
+    length = math.hypot(dx, dy)
+    half_diag = 0.5 * cell * math.sqrt(2.0) * (1.0 + 1e-9) + 1e-12
+    for gi in range(i0, i1 + 1):
+        for gj in range(j0, j1 + 1):
+            if length > 0.0:  # skip cells the segment's line passes far from
+                cx = x0 + (gi + 0.5) * cell
+                cy = y0 + (gj + 0.5) * cell
+                if abs((cx - px) * dy - (cy - py) * dx) > half_diag * length:
+                    continue
+            c = gi * ny + gj
+            for t in range(start[c], start[c + 1]):
+                if _cross(px, py, qx, qy, edges, items[t]):
+                    return True
+    return False
+
+
+@njit(cache=True)
 def segments_cross(p: np.ndarray, q: np.ndarray, edges: np.ndarray, start: np.ndarray,
                    items: np.ndarray, x0: float, y0: float, cell: float, nx: int,
                    ny: int) -> np.ndarray:
     """:func:`_geometry.segments_cross` over the edges of the grid cells each segment passes."""
     n = p.shape[0]
     out = np.zeros(n, dtype=np.bool_)
-    half_diag = 0.5 * cell * math.sqrt(2.0) * (1.0 + 1e-9) + 1e-12
     for s in range(n):
-        px, py, qx, qy = p[s, 0], p[s, 1], q[s, 0], q[s, 1]
-        i0 = min(max(math.floor((min(px, qx) - x0) / cell), 0), nx - 1)
-        i1 = min(max(math.floor((max(px, qx) - x0) / cell), 0), nx - 1)
-        j0 = min(max(math.floor((min(py, qy) - y0) / cell), 0), ny - 1)
-        j1 = min(max(math.floor((max(py, qy) - y0) / cell), 0), ny - 1)
-        dx, dy = qx - px, qy - py
-        length = math.hypot(dx, dy)
-        hit = False
-        for gi in range(i0, i1 + 1):
-            if hit:
-                break
-            for gj in range(j0, j1 + 1):
-                if length > 0.0:  # skip cells the segment's line passes far from
-                    cx = x0 + (gi + 0.5) * cell
-                    cy = y0 + (gj + 0.5) * cell
-                    if abs((cx - px) * dy - (cy - py) * dx) > half_diag * length:
-                        continue
-                c = gi * ny + gj
-                for t in range(start[c], start[c + 1]):
-                    if _cross(px, py, qx, qy, edges, items[t]):
-                        hit = True
-                        break
-                if hit:
-                    break
-        out[s] = hit
+        out[s] = _hits(p[s, 0], p[s, 1], q[s, 0], q[s, 1], edges, start, items, x0, y0, cell,
+                       nx, ny)
     return out
+
+
+@njit(cache=True)
+def advance(p: np.ndarray, flat: np.ndarray, offsets: np.ndarray, last: np.ndarray,
+            index: np.ndarray, tol: float, lookahead: int, edges: np.ndarray,
+            start: np.ndarray, items: np.ndarray, x0: float, y0: float, cell: float, nx: int,
+            ny: int) -> np.ndarray:
+    """:meth:`Navigator._advance` (``index`` updated in place), then whether each robot's
+    waypoint is out of sight (the navigator's replanning test)."""
+    m = p.shape[0]
+    hidden = np.zeros(m, dtype=np.bool_)
+    for i in range(m):
+        px, py = p[i, 0], p[i, 1]
+        base = offsets[i]
+        for _ in range(lookahead):  # past the waypoints reached
+            w = base + index[i]
+            if index[i] < last[i] and math.hypot(px - flat[w, 0], py - flat[w, 1]) <= tol:
+                index[i] += 1
+            else:
+                break
+        for ahead in range(1, lookahead + 1):  # on to the farthest in clear view
+            nxt = min(index[i] + ahead, last[i])
+            if nxt > index[i]:
+                w = base + nxt
+                if not _hits(px, py, flat[w, 0], flat[w, 1], edges, start, items, x0, y0,
+                             cell, nx, ny):
+                    index[i] = nxt
+        w = base + index[i]
+        hidden[i] = _hits(px, py, flat[w, 0], flat[w, 1], edges, start, items, x0, y0, cell,
+                          nx, ny)
+    return hidden
 
 
 @njit(cache=True)

@@ -239,13 +239,11 @@ class Navigator:
         )
         if not np.all(np.isfinite(vmax) & (vmax > 0)):
             raise PlanningError(f"max_speed must be finite and > 0, got {vmax.tolist()!r}")
-        self._advance(p)
-        target = self._waypoints(self.index)
-        hidden = ~self._clear(p, target)
+        hidden = self._advance(p)
         if hidden.any():  # pushed out of sight of the path: plan again from here
             self._plan(p, np.flatnonzero(hidden))
             self._advance(p)
-            target = self._waypoints(self.index)
+        target = self._waypoints(self.index)
         vp = preferred_velocities(p, target, vmax, dt=prm.dt)
         # right-hand rule against deadlocks: a robot that wants to move but has been
         # held still for a while sidesteps to its right for a while
@@ -265,9 +263,17 @@ class Navigator:
         self._held[start] = 0
         return v
 
-    def _advance(self, p: FloatArray) -> None:
-        """Move each robot's waypoint index past reached waypoints and to the farthest clear one."""
-        last = self._padded()[2]
+    def _advance(self, p: FloatArray) -> np.ndarray:
+        """Move each robot's waypoint index past reached waypoints and to the farthest clear one.
+
+        Returns whether each robot's waypoint is out of its sight then.
+        """
+        flat, offsets, last = self._padded()
+        fast = self._sight.kernels()
+        if fast is not None and len(p):
+            return np.asarray(fast[0].advance(
+                np.ascontiguousarray(p, dtype=np.float64), flat, offsets, last, self.index,
+                float(self.params.goal_tolerance), _LOOKAHEAD, self._sight.edges, *fast[1]))
         for _ in range(_LOOKAHEAD):
             target = self._waypoints(self.index)
             at = (np.hypot(*(p - target).T) <= self.params.goal_tolerance) & (self.index < last)
@@ -282,6 +288,7 @@ class Navigator:
             q = self._waypoints(nxt[cand], cand)
             ok = self._clear(p[cand], q)
             self.index[cand[ok]] = nxt[cand[ok]]
+        return ~self._clear(p, self._waypoints(self.index))
 
     def _padded(self) -> tuple[FloatArray, np.ndarray, np.ndarray]:
         """Every path's waypoints in one array, each path's offset into it and last index.
@@ -293,7 +300,7 @@ class Navigator:
             lengths = np.array([len(w) for w in self.paths], dtype=np.intp)
             offsets = np.concatenate([[0], np.cumsum(lengths)[:-1]]).astype(np.intp)
             flat = np.concatenate(self.paths) if self.paths else np.zeros((0, 2))
-            self._flat = (flat, offsets, lengths - 1)
+            self._flat = (np.ascontiguousarray(flat, dtype=np.float64), offsets, lengths - 1)
         return self._flat
 
     def _waypoints(self, index: np.ndarray, robots: np.ndarray | None = None) -> FloatArray:

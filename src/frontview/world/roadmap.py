@@ -191,15 +191,15 @@ class Roadmap:
         paths: list[Path | None] = [None] * m
         if direct.any():  # start (its nearest point with clearance), goal: no node between
             which = np.flatnonzero(direct)
-            pts = np.stack([s0[which], s[which], g[which]], axis=1)
-            keep = np.ones((len(which), 3), dtype=bool)
-            keep[:, 0] = np.any(s[which] != s0[which], axis=1)
-            keep[:, 2] = np.any(g[which] != s[which], axis=1)
-            legs = np.hypot(*np.diff(pts, axis=1).transpose(2, 0, 1))
-            lengths = np.where(keep[:, 0], legs[:, 0], 0.0) + np.where(keep[:, 2], legs[:, 1],
+            ends = np.stack([s0[which], s[which], g[which]], axis=1)
+            kept = np.ones((len(which), 3), dtype=bool)
+            kept[:, 0] = np.any(s[which] != s0[which], axis=1)
+            kept[:, 2] = np.any(g[which] != s[which], axis=1)
+            legs = np.hypot(*np.diff(ends, axis=1).transpose(2, 0, 1))
+            lengths = np.where(kept[:, 0], legs[:, 0], 0.0) + np.where(kept[:, 2], legs[:, 1],
                                                                        0.0)
             for row, i in enumerate(which.tolist()):
-                paths[i] = Path(pts[row][keep[row]], float(lengths[row]), True)
+                paths[i] = Path(ends[row][kept[row]], float(lengths[row]), True)
         chains: list[list[int] | None] = [None] * m
         rest = np.flatnonzero(~direct)
         if rest.size:
