@@ -7,8 +7,9 @@ locally non-convex, i.e. the obstacles' convex corners), so the graph has one
 node per reflex corner and an edge between every pair that see each other.
 The erosion uses mitred joins: obstacle corners stay corners (a rounded
 erosion would add many nodes), at the cost of a small detour around sharp
-corners. Shortest paths come from :func:`scipy.sparse.csgraph.dijkstra`, all
-robots of a team in one call.
+corners. Shortest paths come from the node-to-node distances of
+:func:`scipy.sparse.csgraph.dijkstra` (computed once), all robots of a team in
+one call.
 """
 
 from __future__ import annotations
@@ -116,6 +117,7 @@ class Roadmap:
         i, j = i[seen], j[seen]
         w = np.hypot(*(self.nodes[i] - self.nodes[j]).T) + _ZERO_LENGTH
         self._pairs = (np.concatenate([i, j]), np.concatenate([j, i]), np.concatenate([w, w]))
+        self._between: tuple[FloatArray, np.ndarray] | None = None
 
     def __repr__(self) -> str:
         return (
@@ -220,40 +222,48 @@ class Roadmap:
             paths[i] = Path(pts, length, True)
         return [path for path in paths if path is not None]
 
+    def _node_paths(self) -> tuple[FloatArray, np.ndarray]:
+        """Shortest distances and predecessors between every pair of nodes (computed once)."""
+        if self._between is None:
+            v = len(self.nodes)
+            i, j, w = self._pairs
+            graph = coo_matrix((w + _ZERO_LENGTH, (i, j)), shape=(v, v)).tocsr()
+            dist, pred = dijkstra(graph, directed=True, return_predecessors=True)
+            self._between = (dist, pred)
+        return self._between
+
     def _chains(self, s: FloatArray, g: FloatArray) -> list[list[int] | None]:
-        """Roadmap nodes on the shortest path of each start-goal pair (None: unreachable)."""
+        """Roadmap nodes on the shortest path of each start-goal pair (None: unreachable).
+
+        A path leaves its start for a node it sees, follows the node graph and
+        reaches its goal from a node that sees it: the best first and last
+        nodes come from the node-to-node distances, computed once per roadmap.
+        """
         m, v = len(s), len(self.nodes)
-        rows, cols, wts = [self._pairs[0]], [self._pairs[1]], [self._pairs[2]]
-        if v:
-            si, ni = np.repeat(np.arange(m), v), np.tile(np.arange(v), m)
-            seen = self._visible(s[si], self.nodes[ni])
-            rows.append(v + si[seen])
-            cols.append(ni[seen])
-            wts.append(np.hypot(*(s[si[seen]] - self.nodes[ni[seen]]).T))
-            seen = self._visible(self.nodes[ni], g[si])
-            rows.append(ni[seen])
-            cols.append(v + m + si[seen])
-            wts.append(np.hypot(*(self.nodes[ni[seen]] - g[si[seen]]).T))
-        # starts only leave and goals only receive, so robot i's path cannot pass
-        # through another robot's start or goal
-        n = v + 2 * m
-        graph = coo_matrix(
-            (np.concatenate(wts) + _ZERO_LENGTH, (np.concatenate(rows), np.concatenate(cols))),
-            shape=(n, n),
-        ).tocsr()
-        dist, pred = dijkstra(
-            graph, directed=True, indices=v + np.arange(m), return_predecessors=True
-        )
-        out: list[list[int] | None] = []
-        for i in range(m):
-            goal_node = v + m + i
-            if not np.isfinite(dist[i, goal_node]):
-                out.append(None)
-                continue
-            chain = [goal_node]
-            while chain[-1] != v + i:
-                chain.append(int(pred[i, chain[-1]]))
-            out.append(chain[-2:0:-1])  # the nodes between start and goal, in order
+        out: list[list[int] | None] = [None] * m
+        if not v:
+            return out
+        between, pred = self._node_paths()
+        si, ni = np.repeat(np.arange(m), v), np.tile(np.arange(v), m)
+        seen = self._visible(s[si], self.nodes[ni]).reshape(m, v)
+        leave = np.where(seen, np.hypot(*(s[si] - self.nodes[ni]).T).reshape(m, v)
+                         + _ZERO_LENGTH, np.inf)
+        seen = self._visible(self.nodes[ni], g[si]).reshape(m, v)
+        reach = np.where(seen, np.hypot(*(self.nodes[ni] - g[si]).T).reshape(m, v)
+                         + _ZERO_LENGTH, np.inf)
+        step = max(1, (1 << 21) // (v * v))  # robots per (robots, v, v) block
+        for lo in range(0, m, step):
+            hi = min(lo + step, m)
+            total = leave[lo:hi, :, None] + between[None] + reach[lo:hi, None, :]
+            best = total.reshape(hi - lo, -1).argmin(axis=1)
+            for k, i in enumerate(range(lo, hi)):
+                first, last = divmod(int(best[k]), v)
+                if not np.isfinite(total[k, first, last]):
+                    continue
+                chain = [last]
+                while chain[-1] != first:
+                    chain.append(int(pred[first, chain[-1]]))
+                out[i] = chain[::-1]
         return out
 
 
