@@ -200,10 +200,10 @@ class Navigator:
     def _plan(self, p: FloatArray, which: np.ndarray) -> None:
         if not len(which):
             return
-        paths = self.roadmap.shortest_paths(p[which], self.goals[which])
-        for i, path in zip(which, paths, strict=True):
-            self.paths[i] = path.waypoints if path.found else p[i][None].copy()
-            self.index[i] = 0
+        routes = self.roadmap._routes(p[which], self.goals[which])
+        for i, pts in zip(which.tolist(), routes, strict=True):
+            self.paths[i] = p[i][None].copy() if pts is None else pts
+        self.index[which] = 0
         self._flat = None
         self.n_replans += len(which)
 

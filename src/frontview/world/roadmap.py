@@ -164,7 +164,7 @@ class Roadmap:
         return self.shortest_paths(s[None], g[None])[0]
 
     def shortest_paths(self, starts: Any, goals: Any) -> list[Path]:
-        """Shortest paths for M robots at once, one Dijkstra run over one graph.
+        """Shortest paths for M robots at once.
 
         Parameters
         ----------
@@ -180,6 +180,17 @@ class Roadmap:
             raise PlanningError(
                 f"starts and goals must both have shape (M, 2), got {s0.shape} and {g0.shape}"
             )
+        routes = self._routes(s0, g0)
+        out = []
+        for i, pts in enumerate(routes):
+            if pts is None:
+                out.append(Path(s0[i][None].copy(), math.inf, False))
+            else:
+                out.append(Path(pts, float(np.hypot(*np.diff(pts, axis=0).T).sum()), True))
+        return out
+
+    def _routes(self, s0: FloatArray, g0: FloatArray) -> list[FloatArray | None]:
+        """The waypoints of :meth:`shortest_paths` (validated input), None where not found."""
         m = len(s0)
         if m == 0:
             return []
@@ -190,37 +201,29 @@ class Roadmap:
         # would return): only the others need the graph, which is what a robot tracking a
         # goal that moves a little every step saves
         direct = self._visible(s, g)
-        paths: list[Path | None] = [None] * m
+        routes: list[FloatArray | None] = [None] * m
         if direct.any():  # start (its nearest point with clearance), goal: no node between
             which = np.flatnonzero(direct)
             ends = np.stack([s0[which], s[which], g[which]], axis=1)
             kept = np.ones((len(which), 3), dtype=bool)
             kept[:, 0] = np.any(s[which] != s0[which], axis=1)
             kept[:, 2] = np.any(g[which] != s[which], axis=1)
-            legs = np.hypot(*np.diff(ends, axis=1).transpose(2, 0, 1))
-            lengths = np.where(kept[:, 0], legs[:, 0], 0.0) + np.where(kept[:, 2], legs[:, 1],
-                                                                       0.0)
-            for row, i in enumerate(which.tolist()):
-                paths[i] = Path(ends[row][kept[row]], float(lengths[row]), True)
-        chains: list[list[int] | None] = [None] * m
+            parts = np.split(ends[kept], np.cumsum(kept.sum(axis=1))[:-1])
+            for i, pts in zip(which.tolist(), parts, strict=True):
+                routes[i] = pts
         rest = np.flatnonzero(~direct)
-        if rest.size:
-            for r, nodes in zip(rest.tolist(), self._chains(s[rest], g[rest]), strict=True):
-                chains[r] = nodes
-        for i in rest.tolist():
-            chain = chains[i]
+        if not rest.size:
+            return routes
+        for i, chain in zip(rest.tolist(), self._chains(s[rest], g[rest]), strict=True):
             if chain is None:
-                paths[i] = Path(s0[i][None].copy(), math.inf, False)
                 continue
             pts = np.concatenate([s[None, i], self.nodes[chain], g[None, i]])
             if not np.array_equal(s[i], s0[i]):
                 pts = np.concatenate([s0[None, i], pts])
             keep = np.ones(len(pts), dtype=bool)
             keep[1:] = np.any(pts[1:] != pts[:-1], axis=1)
-            pts = pts[keep]
-            length = float(np.hypot(*np.diff(pts, axis=0).T).sum())
-            paths[i] = Path(pts, length, True)
-        return [path for path in paths if path is not None]
+            routes[i] = pts[keep]
+        return routes
 
     def _node_paths(self) -> tuple[FloatArray, np.ndarray]:
         """Shortest distances and predecessors between every pair of nodes (computed once)."""
