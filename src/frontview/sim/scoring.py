@@ -2,19 +2,34 @@
 
 The truth scores the run: the cameras' true positions and actual pan angles
 against the true target poses. In a world a target counts only with a clear
-line of sight; with a field of view it must be in the image at the actual pan.
+line of sight; with a field of view it must be in the image at the actual pan
+(:func:`frontview.world.evaluate_in_view`).
 """
 
 from __future__ import annotations
 
 import numpy as np
+import shapely
 
 from .._validate import FloatArray
 from ..evaluation import ViewSpec, _evaluate_pairs
+from ..world._geometry import EdgeIndex
 from ..world.region import Region
-from ..world.visibility import evaluate_in_view, in_field_of_view
+from ..world.visibility import in_field_of_view
 
 __all__ = ["score_sample"]
+
+_SIGHT: dict[int, tuple[Region, EdgeIndex]] = {}
+
+
+def _sight_lines(world: Region) -> EdgeIndex:
+    """The wall edges of ``world`` indexed for sight checks (kept for the last few worlds)."""
+    entry = _SIGHT.get(id(world))
+    if entry is None or entry[0] is not world:
+        if len(_SIGHT) >= 4:
+            _SIGHT.clear()
+        entry = _SIGHT[id(world)] = (world, EdgeIndex(world.edges))
+    return entry[1]
 
 
 def score_sample(
@@ -57,9 +72,16 @@ def score_sample(
     who = observer[seen]
     pos = positions[who, :2]
     if world is not None:  # occlusion, and the image at the actual pan
-        cams = np.column_stack([pos, pan[who]])
-        each = np.asarray(evaluate_in_view(cams, targets[seen], spec, world),
-                          dtype=np.float64).reshape(-1)
+        # evaluate_in_view on our own finite arrays, its line of sight by the edge index
+        tgt = targets[seen]
+        each = _evaluate_pairs(pos, tgt, spec)
+        if each.size:
+            free = world.free_space
+            clear = (shapely.intersects_xy(free, pos[:, 0], pos[:, 1])
+                     & shapely.intersects_xy(free, tgt[:, 0], tgt[:, 1]))
+            clear[clear] = ~_sight_lines(world).crosses(pos[clear], tgt[clear, :2])
+            inside = in_field_of_view(np.column_stack([pos, pan[who]]), tgt, spec.fov)
+            each = np.where(inside, np.where(clear, each, 0.0), 0.0)
     else:
         # the kernel of evaluate(): these arrays are ours and finite, no need to check
         each = _evaluate_pairs(pos, targets[seen], spec)
