@@ -29,7 +29,10 @@ guarantee never lapses. The small linear program of each robot (2 variables,
 C half-planes and a disc) is solved exactly for all robots at once by
 enumerating its candidate optima: the clipped preferred velocity, its
 projection on each line, each line's two crossings of the speed circle and
-each pair of lines' intersection.
+each pair of lines' intersection. With numba installed (the ``fast`` extra),
+compiled kernels (:mod:`frontview.world._numba_kernels`) solve each program by
+RVO2's incremental linear program and look only at neighbours within reach,
+to the same answers; ``FRONTVIEW_NUMBA=0`` selects the numpy code.
 """
 
 from __future__ import annotations
