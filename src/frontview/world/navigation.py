@@ -20,7 +20,7 @@ import shapely
 
 from .._validate import FloatArray, as_matrix
 from ..errors import InputShapeError, ParameterTypeError, PlanningError
-from ._geometry import ring_edges, segments_cross
+from ._geometry import EdgeIndex, ring_edges
 from .avoidance import safe_velocities
 from .region import Region
 from .roadmap import Roadmap
@@ -158,6 +158,7 @@ class Navigator:
         # conservative at corners, and would hide waypoints from robots that are fine)
         body = shapely.orient_polygons(world.free_space.buffer(-params.radius, quad_segs=8))
         self._body_edges = ring_edges(body)
+        self._sight = EdgeIndex(self._body_edges)
         self.goals = np.zeros((0, 2))
         self.paths: list[FloatArray] = []
         self.index = np.zeros(0, dtype=int)
@@ -199,18 +200,18 @@ class Navigator:
     def _plan(self, p: FloatArray, which: np.ndarray) -> None:
         if not len(which):
             return
-        paths = self.roadmap.shortest_paths(p[which], self.goals[which])
-        for i, path in zip(which, paths, strict=True):
-            self.paths[i] = path.waypoints if path.found else p[i][None].copy()
-            self.index[i] = 0
+        routes = self.roadmap._routes(p[which], self.goals[which])
+        for i, pts in zip(which.tolist(), routes, strict=True):
+            self.paths[i] = p[i][None].copy() if pts is None else pts
+        self.index[which] = 0
         self._flat = None
         self.n_replans += len(which)
 
     def _clear(self, p: FloatArray, q: FloatArray) -> np.ndarray:
         """Whether a robot centred at p can move straight to q without touching a wall."""
-        return ~segments_cross(p, q, self._body_edges)
+        return ~self._sight.crosses(p, q)
 
-    def step(self, positions: Any, *, max_speed: Any = None) -> FloatArray:
+    def step(self, positions: Any, *, max_speed: Any = None, movers: Any = None) -> FloatArray:
         """Safe velocities for this step; call ``set_goals`` first.
 
         Parameters
@@ -219,6 +220,10 @@ class Navigator:
         max_speed : float or array_like, shape (M,), optional
             Per-robot speed limits for this step (each > 0); default
             ``params.max_speed`` for every robot.
+        movers : tuple or None, optional
+            ``(positions (K, 2), velocities (K, 2), radius)`` of discs that do
+            not react (people): kept clear of as
+            :func:`~frontview.world.avoidance.safe_velocities` says.
 
         Returns
         -------
@@ -234,13 +239,11 @@ class Navigator:
         )
         if not np.all(np.isfinite(vmax) & (vmax > 0)):
             raise PlanningError(f"max_speed must be finite and > 0, got {vmax.tolist()!r}")
-        self._advance(p)
-        target = self._waypoints(self.index)
-        hidden = ~self._clear(p, target)
+        hidden = self._advance(p)
         if hidden.any():  # pushed out of sight of the path: plan again from here
             self._plan(p, np.flatnonzero(hidden))
             self._advance(p)
-            target = self._waypoints(self.index)
+        target = self._waypoints(self.index)
         vp = preferred_velocities(p, target, vmax, dt=prm.dt)
         # right-hand rule against deadlocks: a robot that wants to move but has been
         # held still for a while sidesteps to its right for a while
@@ -249,7 +252,7 @@ class Navigator:
         v = safe_velocities(
             p, vp, prm.radius, vmax, self.world, dt=prm.dt, velocities=self.velocities,
             time_horizon=prm.time_horizon, obstacle_time_horizon=prm.obstacle_time_horizon,
-            max_neighbors=prm.max_neighbors, max_edges=prm.max_edges,
+            max_neighbors=prm.max_neighbors, max_edges=prm.max_edges, movers=movers,
         )
         self.velocities = v
         wants = np.hypot(*vp.T) > 0.5 * vmax
@@ -260,9 +263,17 @@ class Navigator:
         self._held[start] = 0
         return v
 
-    def _advance(self, p: FloatArray) -> None:
-        """Move each robot's waypoint index past reached waypoints and to the farthest clear one."""
-        last = self._padded()[2]
+    def _advance(self, p: FloatArray) -> np.ndarray:
+        """Move each robot's waypoint index past reached waypoints and to the farthest clear one.
+
+        Returns whether each robot's waypoint is out of its sight then.
+        """
+        flat, offsets, last = self._padded()
+        fast = self._sight.kernels()
+        if fast is not None and len(p):
+            return np.asarray(fast[0].advance(
+                np.ascontiguousarray(p, dtype=np.float64), flat, offsets, last, self.index,
+                float(self.params.goal_tolerance), _LOOKAHEAD, self._sight.edges, *fast[1]))
         for _ in range(_LOOKAHEAD):
             target = self._waypoints(self.index)
             at = (np.hypot(*(p - target).T) <= self.params.goal_tolerance) & (self.index < last)
@@ -277,6 +288,7 @@ class Navigator:
             q = self._waypoints(nxt[cand], cand)
             ok = self._clear(p[cand], q)
             self.index[cand[ok]] = nxt[cand[ok]]
+        return ~self._clear(p, self._waypoints(self.index))
 
     def _padded(self) -> tuple[FloatArray, np.ndarray, np.ndarray]:
         """Every path's waypoints in one array, each path's offset into it and last index.
@@ -288,7 +300,7 @@ class Navigator:
             lengths = np.array([len(w) for w in self.paths], dtype=np.intp)
             offsets = np.concatenate([[0], np.cumsum(lengths)[:-1]]).astype(np.intp)
             flat = np.concatenate(self.paths) if self.paths else np.zeros((0, 2))
-            self._flat = (flat, offsets, lengths - 1)
+            self._flat = (np.ascontiguousarray(flat, dtype=np.float64), offsets, lengths - 1)
         return self._flat
 
     def _waypoints(self, index: np.ndarray, robots: np.ndarray | None = None) -> FloatArray:

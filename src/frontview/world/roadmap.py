@@ -7,8 +7,9 @@ locally non-convex, i.e. the obstacles' convex corners), so the graph has one
 node per reflex corner and an edge between every pair that see each other.
 The erosion uses mitred joins: obstacle corners stay corners (a rounded
 erosion would add many nodes), at the cost of a small detour around sharp
-corners. Shortest paths come from :func:`scipy.sparse.csgraph.dijkstra`, all
-robots of a team in one call.
+corners. Shortest paths come from the node-to-node distances of
+:func:`scipy.sparse.csgraph.dijkstra` (computed once), all robots of a team in
+one call.
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ from scipy.sparse.csgraph import dijkstra
 
 from .._validate import FloatArray, as_points
 from ..errors import PlanningError
-from ._geometry import polygon_parts, ring_edges, segments_cross
+from ._geometry import EdgeIndex, polygon_parts, ring_edges
 from .region import Region
 
 __all__ = ["Path", "Roadmap"]
@@ -108,6 +109,7 @@ class Roadmap:
         self.clearance = float(clearance)
         self.space = space
         self._edges = ring_edges(space)
+        self._sight = EdgeIndex(self._edges)
         self.nodes = _reflex_corners(space)
         v = len(self.nodes)
         i, j = np.triu_indices(v, 1)
@@ -115,6 +117,7 @@ class Roadmap:
         i, j = i[seen], j[seen]
         w = np.hypot(*(self.nodes[i] - self.nodes[j]).T) + _ZERO_LENGTH
         self._pairs = (np.concatenate([i, j]), np.concatenate([j, i]), np.concatenate([w, w]))
+        self._between: tuple[FloatArray, np.ndarray] | None = None
 
     def __repr__(self) -> str:
         return (
@@ -132,16 +135,24 @@ class Roadmap:
 
         The numpy crossing test rejects most blocked pairs; the rest, which can
         touch corners exactly (paths run along walls and through corners), get
-        shapely's exact ``covers``.
+        shapely's exact ``covers``, but for those the compiled kernels find
+        clear of every edge and vertex by a margin.
         """
-        out = ~segments_cross(p, q, self._edges)
+        out = ~self._sight.crosses(p, q)
         if out.any():
-            same = np.all(p[out] == q[out], axis=1)
-            lines = shapely.linestrings(np.stack([p[out], q[out]], axis=1))
+            # clear of every edge and vertex by a margin: in the space without asking shapely
+            exact = out.copy()
+            exact[out] = ~self._sight.surely_inside(p[out], q[out])
+        else:
+            exact = out
+        if exact.any():
+            same = np.all(p[exact] == q[exact], axis=1)
+            lines = shapely.linestrings(np.stack([p[exact], q[exact]], axis=1))
             ok = shapely.covers(self.space, lines)
             if same.any():
-                ok[same] = shapely.intersects_xy(self.space, p[out][same, 0], p[out][same, 1])
-            out[out] = ok
+                ok[same] = shapely.intersects_xy(self.space, p[exact][same, 0],
+                                                 p[exact][same, 1])
+            out[exact] = ok
         return out
 
     def shortest_path(self, start: Any, goal: Any) -> Path:
@@ -153,7 +164,7 @@ class Roadmap:
         return self.shortest_paths(s[None], g[None])[0]
 
     def shortest_paths(self, starts: Any, goals: Any) -> list[Path]:
-        """Shortest paths for M robots at once, one Dijkstra run over one graph.
+        """Shortest paths for M robots at once.
 
         Parameters
         ----------
@@ -169,6 +180,17 @@ class Roadmap:
             raise PlanningError(
                 f"starts and goals must both have shape (M, 2), got {s0.shape} and {g0.shape}"
             )
+        routes = self._routes(s0, g0)
+        out = []
+        for i, pts in enumerate(routes):
+            if pts is None:
+                out.append(Path(s0[i][None].copy(), math.inf, False))
+            else:
+                out.append(Path(pts, float(np.hypot(*np.diff(pts, axis=0).T).sum()), True))
+        return out
+
+    def _routes(self, s0: FloatArray, g0: FloatArray) -> list[FloatArray | None]:
+        """The waypoints of :meth:`shortest_paths` (validated input), None where not found."""
         m = len(s0)
         if m == 0:
             return []
@@ -179,61 +201,72 @@ class Roadmap:
         # would return): only the others need the graph, which is what a robot tracking a
         # goal that moves a little every step saves
         direct = self._visible(s, g)
-        chains: list[list[int] | None] = [[] if ok else None for ok in direct]
+        routes: list[FloatArray | None] = [None] * m
+        if direct.any():  # start (its nearest point with clearance), goal: no node between
+            which = np.flatnonzero(direct)
+            ends = np.stack([s0[which], s[which], g[which]], axis=1)
+            kept = np.ones((len(which), 3), dtype=bool)
+            kept[:, 0] = np.any(s[which] != s0[which], axis=1)
+            kept[:, 2] = np.any(g[which] != s[which], axis=1)
+            parts = np.split(ends[kept], np.cumsum(kept.sum(axis=1))[:-1])
+            for i, pts in zip(which.tolist(), parts, strict=True):
+                routes[i] = pts
         rest = np.flatnonzero(~direct)
-        if rest.size:
-            for r, nodes in zip(rest.tolist(), self._chains(s[rest], g[rest]), strict=True):
-                chains[r] = nodes
-        paths = []
-        for i in range(m):
-            chain = chains[i]
+        if not rest.size:
+            return routes
+        for i, chain in zip(rest.tolist(), self._chains(s[rest], g[rest]), strict=True):
             if chain is None:
-                paths.append(Path(s0[i][None].copy(), math.inf, False))
                 continue
             pts = np.concatenate([s[None, i], self.nodes[chain], g[None, i]])
             if not np.array_equal(s[i], s0[i]):
                 pts = np.concatenate([s0[None, i], pts])
             keep = np.ones(len(pts), dtype=bool)
             keep[1:] = np.any(pts[1:] != pts[:-1], axis=1)
-            pts = pts[keep]
-            length = float(np.hypot(*np.diff(pts, axis=0).T).sum())
-            paths.append(Path(pts, length, True))
-        return paths
+            routes[i] = pts[keep]
+        return routes
+
+    def _node_paths(self) -> tuple[FloatArray, np.ndarray]:
+        """Shortest distances and predecessors between every pair of nodes (computed once)."""
+        if self._between is None:
+            v = len(self.nodes)
+            i, j, w = self._pairs
+            graph = coo_matrix((w + _ZERO_LENGTH, (i, j)), shape=(v, v)).tocsr()
+            dist, pred = dijkstra(graph, directed=True, return_predecessors=True)
+            self._between = (dist, pred)
+        return self._between
 
     def _chains(self, s: FloatArray, g: FloatArray) -> list[list[int] | None]:
-        """Roadmap nodes on the shortest path of each start-goal pair (None: unreachable)."""
+        """Roadmap nodes on the shortest path of each start-goal pair (None: unreachable).
+
+        A path leaves its start for a node it sees, follows the node graph and
+        reaches its goal from a node that sees it: the best first and last
+        nodes come from the node-to-node distances, computed once per roadmap.
+        """
         m, v = len(s), len(self.nodes)
-        rows, cols, wts = [self._pairs[0]], [self._pairs[1]], [self._pairs[2]]
-        if v:
-            si, ni = np.repeat(np.arange(m), v), np.tile(np.arange(v), m)
-            seen = self._visible(s[si], self.nodes[ni])
-            rows.append(v + si[seen])
-            cols.append(ni[seen])
-            wts.append(np.hypot(*(s[si[seen]] - self.nodes[ni[seen]]).T))
-            seen = self._visible(self.nodes[ni], g[si])
-            rows.append(ni[seen])
-            cols.append(v + m + si[seen])
-            wts.append(np.hypot(*(self.nodes[ni[seen]] - g[si[seen]]).T))
-        # starts only leave and goals only receive, so robot i's path cannot pass
-        # through another robot's start or goal
-        n = v + 2 * m
-        graph = coo_matrix(
-            (np.concatenate(wts) + _ZERO_LENGTH, (np.concatenate(rows), np.concatenate(cols))),
-            shape=(n, n),
-        ).tocsr()
-        dist, pred = dijkstra(
-            graph, directed=True, indices=v + np.arange(m), return_predecessors=True
-        )
-        out: list[list[int] | None] = []
-        for i in range(m):
-            goal_node = v + m + i
-            if not np.isfinite(dist[i, goal_node]):
-                out.append(None)
-                continue
-            chain = [goal_node]
-            while chain[-1] != v + i:
-                chain.append(int(pred[i, chain[-1]]))
-            out.append(chain[-2:0:-1])  # the nodes between start and goal, in order
+        out: list[list[int] | None] = [None] * m
+        if not v:
+            return out
+        between, pred = self._node_paths()
+        si, ni = np.repeat(np.arange(m), v), np.tile(np.arange(v), m)
+        seen = self._visible(s[si], self.nodes[ni]).reshape(m, v)
+        leave = np.where(seen, np.hypot(*(s[si] - self.nodes[ni]).T).reshape(m, v)
+                         + _ZERO_LENGTH, np.inf)
+        seen = self._visible(self.nodes[ni], g[si]).reshape(m, v)
+        reach = np.where(seen, np.hypot(*(self.nodes[ni] - g[si]).T).reshape(m, v)
+                         + _ZERO_LENGTH, np.inf)
+        step = max(1, (1 << 21) // (v * v))  # robots per (robots, v, v) block
+        for lo in range(0, m, step):
+            hi = min(lo + step, m)
+            total = leave[lo:hi, :, None] + between[None] + reach[lo:hi, None, :]
+            best = total.reshape(hi - lo, -1).argmin(axis=1)
+            for k, i in enumerate(range(lo, hi)):
+                first, last = divmod(int(best[k]), v)
+                if not np.isfinite(total[k, first, last]):
+                    continue
+                chain = [last]
+                while chain[-1] != first:
+                    chain.append(int(pred[first, chain[-1]]))
+                out[i] = chain[::-1]
         return out
 
 
