@@ -56,6 +56,7 @@ def policy_context(scenario: Scenario) -> PolicyContext:
         plan_dt=scenario.sim.plan_dt,
         max_speeds=np.array([rb.limits.max_speed for rb in scenario.robots]),
         capacities=np.array([rb.battery.capacity for rb in scenario.robots]),
+        target_clearance=scenario.personal_space,
     )
 
 
@@ -153,6 +154,7 @@ def build_simulation(scenario: Scenario, *, policy: Any = None) -> Simulation:
         navigation=scenario.navigation,
         traffic=scenario.traffic,
         idle=scenario.idle,
+        personal_space=scenario.personal_space,
         **stages,
     )
 

@@ -319,7 +319,7 @@ def scenario_schema() -> dict[str, Any]:
             "navigation": "NavigationParams", "traffic": "Traffic", "idle": "IdlePolicy",
             "perception": "Perception"}
     nullable = {"controller", "robot_defaults", "policy", "world", "navigation", "traffic",
-                "idle", "perception", "seed"}
+                "idle", "perception", "seed", "personal_space"}
     props: dict[str, Any] = {}
     for key in s.TOP_KEYS:
         text = described.get(key) or scenario_docs.get(key, ("", ""))[1]
@@ -332,12 +332,15 @@ def scenario_schema() -> dict[str, Any]:
             schema = {"type": "array", "items": {"$ref": "#/$defs/Target"}}
         elif key == "seed":
             schema = {"type": "integer", "minimum": 0}
+        elif key == "personal_space":
+            schema = {"type": "number", "minimum": 0}
         else:
             schema = {"type": "string"}
         if key in nullable:
             schema = {"anyOf": [schema, _NULL]}
         props[key] = {**schema, "description": plain(text)}
     props["description"]["default"] = ""
+    props["personal_space"].update({"default": 0.0, UNIT: "m"})
     out = {
         "$schema": DRAFT,
         "title": "frontview scenario",

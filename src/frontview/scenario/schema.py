@@ -45,6 +45,11 @@ everything else SI: metres, seconds, joules)::
         velocity: [0.1, 0.0]
         facing_deg: null         # default: the direction of motion
 
+``personal_space: 0.5`` (m, default 0: off) keeps every robot's centre at
+least that far from every target's centre, in the open plane and in worlds:
+goals move out of the targets' discs, and robots avoid targets as moving
+obstacles (:mod:`frontview.personal_space`).
+
 ``policy`` may also be just a name (``policy: nearest``). Its options are
 checked whatever else the file says: a misspelt one is an error with a "did
 you mean". The policy's ``threshold`` (0.5 for policies without one) is also
@@ -104,6 +109,7 @@ __all__ = ["PerceptionSpec", "RobotSpec", "Scenario", "parse_scenario"]
 TOP_KEYS = (
     "name", "description", "seed", "sim", "view", "controller",
     "robot_defaults", "robots", "targets", "policy", *WORLD_KEYS, "perception", "faults",
+    "personal_space",
 )
 ROBOT_POSE_KEYS = ("position", "heading_deg", "pan_deg")
 _BODY_KEYS = ("battery", "camera", "body")
@@ -176,6 +182,13 @@ class Scenario:
         What released robots do in the world (None: stop).
     perception : PerceptionSpec or None
         Estimated perception; None: perfect (the paper's assumption).
+    faults : FaultPlan or None
+        Breakdowns and sensor faults; None: none.
+    personal_space : float
+        The least distance, m, between a robot's centre and a target's centre
+        (>= 0; 0, the default, turns it off): goals are placed outside every
+        target's disc of this radius and robots avoid targets as moving
+        obstacles (:mod:`frontview.personal_space`).
     """
 
     name: str
@@ -194,6 +207,7 @@ class Scenario:
     idle: IdlePolicy | None = None
     perception: PerceptionSpec | None = None
     faults: FaultPlan | None = None
+    personal_space: float = 0.0
 
     def __repr__(self) -> str:
         return (
@@ -314,6 +328,16 @@ def _faults(data: Any, ctx: r.Context, n_robots: int) -> FaultPlan | None:
     return r.construct(FaultPlan, {**values, "events": tuple(events)}, data, ctx)
 
 
+def _personal_space(value: Any, ctx: r.Context) -> float:
+    """The ``personal_space`` key: a finite number of metres >= 0 (null: 0)."""
+    if value is None:
+        return 0.0
+    space = r.convert(value, "number", False, ctx, degrees=False)
+    if space < 0.0 or space > MAX_COORDINATE:
+        raise ctx.error(f"a distance in metres in [0, {MAX_COORDINATE:g}]", value)
+    return float(space)
+
+
 def parse_scenario(data: Any, *, file: str, source: str | None = None,
                    default_name: str = "scenario") -> Scenario:
     """Validate a loaded YAML document into a :class:`Scenario`.
@@ -374,6 +398,8 @@ def _parse(data: Any, *, file: str, source: str | None, default_name: str) -> Sc
         ))
     )
     return Scenario(
+        personal_space=_personal_space(data.get("personal_space", 0.0),
+                                       ctx.key("personal_space")),
         name=name, description=description.strip(), source=source or file, seed=seed,
         sim=sim, view=view, policy=_policy(data.get("policy"), ctx.key("policy")),
         controller=controller, robots=robots, targets=targets, **world,

@@ -67,7 +67,9 @@ from ..targets.visitors import Traffic
 from ..world.navigation import NavigationParams
 from ..world.region import Region
 from .faults import FaultMasks, FaultSchedule
+from ..personal_space import clear_goals
 from .goal_motion import goal_velocities
+from .keep_clear import Movers, open_plane_step
 from .paths import sample_target_paths
 from .perception_hooks import (
     Localizer,
@@ -171,6 +173,15 @@ class Simulation:
         policy only as the team could observe them (:mod:`frontview.sim.faults`).
     meta : dict, optional
         Extra JSON-able entries for :attr:`Trace.meta` (e.g. the scenario name).
+    personal_space : float, optional
+        The least distance between a robot's centre and a target's centre, m
+        (>= 0; default 0, off). Every plan's goals are moved out of the
+        believed targets' discs (:func:`frontview.personal_space.clear_goals`)
+        and the robots avoid the believed targets as moving obstacles, in a
+        world through the navigator and in the open plane through the same
+        avoidance (:mod:`frontview.sim.keep_clear`, which states what the
+        guarantee assumes). Goals that outside code overrides are not moved;
+        the motion still keeps clear.
 
     Examples
     --------
@@ -229,6 +240,7 @@ class Simulation:
         threshold: float | None = None,
         faults: FaultPlan | None = None,
         meta: dict[str, Any] | None = None,
+        personal_space: float = 0.0,
     ) -> None:
         for name, value, kind in (("spec", spec, ViewSpec), ("controller", controller, Controller),
                                   ("config", config, SimConfig)):
@@ -300,6 +312,12 @@ class Simulation:
         if faults is not None and not isinstance(faults, FaultPlan):
             raise ParameterTypeError(f"faults must be a FaultPlan or None, got {faults!r}")
         self.faults = faults
+        if not isinstance(personal_space, (int, float)) or isinstance(personal_space, bool):
+            raise ParameterTypeError(f"personal_space must be a number, got {personal_space!r}")
+        if not (math.isfinite(personal_space) and personal_space >= 0.0):
+            raise ParameterError(f"personal_space must be a finite number >= 0 (m), "
+                                 f"got {personal_space!r}")
+        self.personal_space = float(personal_space)
         self.meta = dict(meta or {})
         self.timing: dict[str, float] = {}
         self._started = False
@@ -371,6 +389,9 @@ class Simulation:
         self._command_override: FloatArray | None = None
         self._override_period = -1
         self._plan_s = self._step_s = 0.0
+        # the targets as believed at the last plan (old-style estimators): time, poses, velocity
+        self._belief: tuple[float, FloatArray, FloatArray] | None = None
+        self._clear_stops = 0
         self._started = True
         return self.state
 
@@ -641,9 +662,13 @@ class Simulation:
         if self._driver is not None:
             self._driver.learn(seen_now)
             goals = self._driver.idle_goals(self._believed[:, :2], goals, alive)
+        goals = self._clear(goals, seen_now, observer[present])
         self._goals, self._observer = goals, observer
         if self.config.goal_motion == "extrapolate":
             self._goal_vel = self._goal_velocities(estimate, self._last_estimate)
+        if self.personal_space > 0.0:
+            self._belief = (t, estimate, _velocity(estimate, self._last_estimate,
+                                                   self.config.plan_dt))
         self._last_estimate, self._plan = estimate, plan
 
     def _plan_tracks(self, t: float, tracking: TrackingLoop) -> None:
@@ -660,10 +685,48 @@ class Simulation:
         if self._driver is not None:
             self._driver.learn(seen_now)
             goals = self._driver.idle_goals(self._believed[:, :2], goals, alive)
-        self._goals = goals
+        self._goals = self._clear(goals, seen_now, tracking.plan_observer)
         if self.config.goal_motion == "extrapolate":
             self._goal_vel = tracking.goal_velocities(goals)
         self._plan = plan
+
+    def _clear(self, goals: FloatArray, believed: FloatArray, observer: Any) -> FloatArray:
+        """The plan's goals moved out of the believed targets' personal space (if any)."""
+        if self.personal_space == 0.0 or not len(believed):
+            return goals
+        clearance = 0.0 if self._driver is None else self._driver.clearance
+        return clear_goals(goals, believed, observer, self.spec, self.personal_space,
+                           world=self.world, clearance=clearance)
+
+    def _movers(self) -> Movers:
+        """The present targets as the team believes them now, for the avoidance.
+
+        Perfect perception: the truth, moving straight over the coming step
+        (a target entering S at its end stands where it enters). A tracker:
+        its confirmed tracks. An old-style estimator: its last estimates,
+        extrapolated at the velocity of the last two.
+        """
+        i, dt = self._i, self.config.dt
+        if self._driver is None:
+            radius = 0.5 * self.personal_space  # see keep_clear: half each
+        else:
+            radius = max(self.personal_space - self._driver.params.radius, 0.0)
+        t = float(self._times[i])
+        if self.tracking is not None:
+            conf = self.tracking.tracks.confirmed_tracks()
+            return Movers(conf.positions(t), np.array(conf.velocity[:, :2], dtype=np.float64),
+                          radius)
+        if isinstance(self.estimator, PerfectTargets):
+            now, then = self._paths[i, :, :2], self._paths[min(i + 1, len(self._paths) - 1), :, :2]
+            here, there = ~np.isnan(now[:, 0]), ~np.isnan(then[:, 0])
+            pos = np.where(here[:, None], now, then)[here | there]
+            vel = np.where((here & there)[:, None], (then - now) / dt, 0.0)[here | there]
+            return Movers(pos, vel, radius)
+        if self._belief is None:
+            return Movers(np.empty((0, 2)), np.empty((0, 2)), radius)
+        t0, est, vel = self._belief
+        known = ~np.isnan(est[:, 0])
+        return Movers(est[known, :2] + vel[known] * (t - t0), vel[known], radius)
 
     def _tick(self) -> None:
         """One integration step: sense (and plan), pan, record, move."""
@@ -720,18 +783,26 @@ class Simulation:
         if self._masks is not None and self._masks.broken.any():
             alive = alive & ~self._masks.broken  # a broken robot halts where it is
         over = self._command_override
+        space = self.personal_space
         if self._driver is None:
-            command = self.team.to_goals(
-                state if self._perfect_poses else believed_state(state, self._believed),
-                goals, self._goal_vel, self.controller, dt)
+            view = state if self._perfect_poses else believed_state(state, self._believed)
+            command = self.team.to_goals(view, goals, self._goal_vel, self.controller, dt)
             if over is not None:
                 rows = ~np.isnan(over[:, 0])
                 command = np.where(rows[:, None], over, command)
-            new, moved, turned = self.team.step(state, command, dt, ~alive)
+            if space > 0.0:  # the targets are moving obstacles (keep_clear)
+                vmax = np.broadcast_to(np.asarray(self.limits.max_speed, dtype=np.float64),
+                                       (self.n_robots,))
+                new, moved, turned, stops = open_plane_step(
+                    self.team, state, view, command, alive, dt, vmax, space, self._movers())
+                self._clear_stops += stops
+            else:
+                new, moved, turned = self.team.step(state, command, dt, ~alive)
         else:  # the navigator's velocity, tracked by each body (world_mode)
+            movers = None if space == 0.0 else self._movers().as_tuple()
             new, moved, turned = self._driver.step(
                 state, goals, alive, dt, self.team, over,
-                believed=None if self._perfect_poses else self._believed)
+                believed=None if self._perfect_poses else self._believed, movers=movers)
         self._state = new
         draw = energy_draw(moved, turned, dt, self.battery, asleep=self._asleep(goals))
         capacity = self.battery.capacity
@@ -769,7 +840,10 @@ class Simulation:
             "bodies": kinds[0] if len(set(kinds)) == 1 else list(kinds),
             "seed": getattr(self, "_seed", None),
             "indexing": "robots and targets from 0 in arrays; camera i+1 in plots",
+            "personal_space": self.personal_space,
         }
+        if self.personal_space > 0.0 and self._driver is None:
+            meta["personal_space_stops"] = self._clear_stops  # open-plane emergency stops
         if self.tracking is not None:
             meta["tracking"] = {
                 "tracker": getattr(self.tracking.tracker, "name", type(self.tracking.tracker)
@@ -786,6 +860,14 @@ class Simulation:
             meta["traffic"] = None if self.traffic is None else self.traffic.to_dict()
         meta.update(self.meta)
         return meta
+
+
+def _velocity(estimate: FloatArray, last: FloatArray | None, period: float) -> FloatArray:
+    """Each target's velocity ``(K, 2)`` from its last two estimates (0 where one is missing)."""
+    if last is None:
+        return np.zeros((len(estimate), 2))
+    vel = (estimate[:, :2] - last[:, :2]) / period
+    return np.where(np.isnan(vel), 0.0, vel)
 
 
 def _check_fits(sensor: Any, consumer: Any, sensor_name: str, consumer_name: str,

@@ -1,0 +1,148 @@
+"""Personal space in motion: targets as moving obstacles (:func:`open_plane_step`, :class:`Movers`).
+
+The definition is :mod:`frontview.personal_space`'s: a robot's centre keeps
+at least ``s`` from every target's centre. The targets are handed to the
+avoidance (:func:`frontview.world.safe_velocities`'s ``movers``) as the team
+believes them: their positions and velocities now (with perfect perception,
+the truth: the straight motion of the coming step; with a tracker, the
+confirmed tracks). In a world the navigator takes them
+(:meth:`frontview.sim.world_mode.WorldDriver.step`); the disc of each mover
+there is ``s`` less the robot's radius.
+
+In the open plane (no navigator) each robot's body first computes its
+command towards its goal as always; the velocity of the step it would make
+is then filtered by :func:`frontview.world.safe_velocities` against the
+targets alone (robots are points here and still pass through each other,
+as in the open plane without personal space; the robot and target discs
+share ``s`` half and half), and the body tracks the safe velocity
+(:meth:`frontview.bodies.RobotBody.to_velocity`). Robots out of reach of
+every target keep their command bit for bit. A body that does not move
+exactly at its reference (a unicycle) has its actual step checked against
+the step-safety half-planes, as in :mod:`frontview.sim.world_mode`, and makes
+an emergency stop when it fails.
+
+**What the guarantee assumes**: every target moves straight at the believed
+velocity within a step (true of the simulator's sampled paths with perfect
+perception; with estimated perception it holds only up to the estimation
+error); robots start outside every disc, are faster than the targets and are
+not cornered (a robot that must stop, or is pinned against a wall, cannot
+outrun a target walking into it); an emergency stop takes effect within one
+step; a unicycle's arc turns by less than ``pi`` in a step.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._validate import FloatArray
+from ..world.avoidance import safe_velocities, step_is_safe
+from .team import Team
+
+__all__ = ["Movers", "open_plane_step"]
+
+_TWO_PI = 2.0 * math.pi
+_TAU = 1.0
+"""ORCA's anticipation horizon against targets in the open plane, s (the navigator's
+default obstacle horizon)."""
+
+
+@dataclass(frozen=True)
+class Movers:
+    """Targets as the avoidance sees them: ``positions (K, 2)``, ``velocities (K, 2)``, ``radius``."""
+
+    positions: FloatArray
+    velocities: FloatArray
+    radius: float
+
+    def as_tuple(self) -> tuple[FloatArray, FloatArray, float]:
+        """``(positions, velocities, radius)``: the avoidance's ``movers`` argument."""
+        return self.positions, self.velocities, self.radius
+
+
+def arc_hull(start: FloatArray, end: FloatArray) -> FloatArray:
+    """Points ``(M, 2, 2)`` whose hull with the start holds each unicycle's arc: its end
+    and the apex of its end tangents (as :mod:`frontview.sim.world_mode` checks them)."""
+    p = start[:, :2]
+    chord = end[:, :2] - p
+    dtheta = np.remainder(end[:, 2] - start[:, 2] + math.pi, _TWO_PI) - math.pi
+    half = 0.5 * np.hypot(chord[:, 0], chord[:, 1])
+    reach = half / np.maximum(np.cos(0.5 * dtheta), 1e-12)
+    ahead = np.column_stack([np.cos(start[:, 2]), np.sin(start[:, 2])])
+    reach = np.where(np.einsum("ij,ij->i", chord, ahead) < 0.0, -reach, reach)  # reversing
+    return np.stack([end[:, :2], p + reach[:, None] * ahead], axis=1)
+
+
+def open_plane_step(
+    team: Team, state: FloatArray, view: FloatArray, command: FloatArray, alive: np.ndarray,
+    dt: float, max_speed: FloatArray, space: float, movers: Movers,
+) -> tuple[FloatArray, FloatArray, FloatArray, int]:
+    """One open-plane step that keeps every robot ``space`` from every target.
+
+    Parameters
+    ----------
+    team : Team
+    state : ndarray, shape (M, 5)
+        The true body states (what the commands move).
+    view : ndarray, shape (M, 5)
+        The states as the robots believe them (``state`` with perfect
+        localization): the robots decide on these.
+    command : ndarray, shape (M, 2)
+        The bodies' commands towards their goals.
+    alive : ndarray of bool, shape (M,)
+    dt : float
+    max_speed : ndarray, shape (M,)
+    space : float
+        Personal space, m (> 0).
+    movers : Movers
+        The believed targets; ``movers.radius`` is ignored (``space / 2``
+        each for robot and target).
+
+    Returns
+    -------
+    state, distance, turned, stops
+        The new states ``(M, 5)``, the distance and angle of each robot's
+        step, and how many robots made an emergency stop.
+    """
+    p = view[:, :2]
+    q, u = movers.positions, movers.velocities
+    r = 0.5 * space
+    if not len(q):
+        out, moved, turned = team.step(state, command, dt, ~alive)
+        return out, moved, turned, 0
+    gap = np.hypot(p[:, None, 0] - q[None, :, 0], p[:, None, 1] - q[None, :, 1])
+    closing = max_speed[:, None] + np.hypot(u[:, 0], u[:, 1])[None, :]
+    near = alive & (gap < space + closing * max(_TAU, dt)).any(axis=1)
+    if not near.any():
+        out, moved, turned = team.step(state, command, dt, ~alive)
+        return out, moved, turned, 0
+    predicted, _, _ = team.step(view, command, dt, ~alive)
+    wanted = (predicted[:, :2] - p) / dt
+    pairs = (q, u, r)
+    safe_v = wanted.copy()
+    for i in np.flatnonzero(near):  # one robot at a time: robots do not avoid each other here
+        safe_v[i] = safe_velocities(p[i:i + 1], wanted[i:i + 1], r, max_speed[i], None, dt=dt,
+                                    obstacle_time_horizon=_TAU, movers=pairs)[0]
+    changed = np.any(safe_v != wanted, axis=1)
+    if changed.any():
+        command = np.where(changed[:, None], team.to_velocity(view, safe_v, dt), command)
+    out, moved, turned = team.step(state, command, dt, ~alive)
+    check = near & ~team.exact_velocity
+    if not check.any():
+        return out, moved, turned, 0
+    mine, _, _ = team.step(view, command, dt, ~alive)  # the step the robots predict
+    hull = arc_hull(view, mine)
+    dtheta = np.abs(np.remainder(mine[:, 2] - view[:, 2] + math.pi, _TWO_PI) - math.pi)
+    safe = np.ones(len(p), dtype=bool)
+    for i in np.flatnonzero(check):
+        safe[i] = bool(step_is_safe(p[i:i + 1], hull[i:i + 1], r, max_speed[i], None, dt=dt,
+                                    movers=pairs)[0])
+    stop = check & (~safe | (dtheta >= math.pi)) & np.any(mine[:, :2] != view[:, :2], axis=1)
+    if not stop.any():
+        return out, moved, turned, 0
+    out = out.copy()
+    out[stop, :3] = state[stop, :3]
+    out[stop, 3:] = 0.0
+    return out, np.where(stop, 0.0, moved), np.where(stop, 0.0, turned), int(stop.sum())
