@@ -50,7 +50,12 @@ from .evaluation import ViewSpec, evaluate_combined
 from .world.region import Region
 from .world.visibility import line_of_sight
 
-__all__ = ["N_ANGLES", "clear_goals", "outside_discs"]
+__all__ = ["MARGIN", "N_ANGLES", "clear_goals", "outside_discs"]
+
+MARGIN = 0.01
+"""The simulator places and avoids at ``s (1 + MARGIN)``: a unicycle that cannot yet
+turn or speed up to its safe velocity makes a step a little short of safe, and
+that lag then eats into the margin (5 mm at ``s = 0.5`` m), not into ``s``."""
 
 N_ANGLES = 32
 """Candidates on each disc's boundary and on each ring around a goal."""

@@ -86,6 +86,12 @@ is present at every sample and nothing changes.
     camera off and the time (s, and planning steps) until every one of them
     was evaluated at or above ``threshold`` again
     (:func:`frontview.metrics.faults.fault_recovery`); None without faults.
+``personal_space``, ``min_target_distance``
+    The run's personal space ``s`` (m; 0: off, from the trace's meta) and the
+    least distance (m) between a live robot's centre and a present target's
+    centre over the recorded samples, true positions (None when no robot and
+    target were ever there together). With ``s > 0`` the simulator keeps it
+    at or above ``s`` under the assumptions of :mod:`frontview.sim.keep_clear`.
 ``threshold``, ``duration``, ``n_robots``, ``n_targets``
     Echoed for reference.
 
@@ -127,6 +133,7 @@ __all__ = [
     "Metrics",
     "compute_metrics",
     "first_good_view",
+    "min_target_distance",
     "robot_heading_rmse",
     "robot_position_rmse",
     "target_facing_rmse",
@@ -183,6 +190,8 @@ class Metrics:
     handoffs_per_target_minute: float = 0.0
     camera_changes_per_target_minute: float = 0.0
     faults: tuple[dict[str, Any], ...] | None = None
+    personal_space: float = 0.0
+    min_target_distance: float | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """A JSON-ready dict (tuples become lists)."""
@@ -436,7 +445,34 @@ def compute_metrics(
         **tracking_scores(trace),
         **_bound_and_churn(trace, float(ev.mean()) if ev.size else 0.0),
         faults=_faults(trace, thr),
+        personal_space=float(trace.meta.get("personal_space", 0.0) or 0.0),
+        min_target_distance=min_target_distance(trace),
     )
+
+
+def min_target_distance(trace: Trace) -> float | None:
+    """Least distance, m, between a live robot and a present target over the samples.
+
+    True positions; robots with an empty battery and absent targets do not
+    count. None when no live robot and present target share a sample.
+
+    Examples
+    --------
+    >>> from frontview.sim.trace import _example_trace
+    >>> tr = _example_trace()
+    >>> d = min_target_distance(tr)
+    >>> bool(d == np.hypot(*(tr.robots[:, :, None, :2] - tr.targets[:, None, :, :2]).transpose(
+    ...     3, 0, 1, 2)).min())
+    True
+    """
+    if not len(trace):
+        return None
+    rob, tgt = trace.robots[:, :, None, :2], trace.targets[:, None, :, :2]
+    both = trace.available[:, :, None] & trace.present[:, None, :]
+    if not both.any():
+        return None
+    gap = np.hypot(rob[..., 0] - tgt[..., 0], rob[..., 1] - tgt[..., 1])
+    return float(gap[both].min())
 
 
 def _faults(trace: Trace, threshold: float) -> tuple[dict[str, Any], ...] | None:

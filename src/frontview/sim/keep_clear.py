@@ -18,8 +18,10 @@ share ``s`` half and half), and the body tracks the safe velocity
 (:meth:`frontview.bodies.RobotBody.to_velocity`). Robots out of reach of
 every target keep their command bit for bit. A body that does not move
 exactly at its reference (a unicycle) has its actual step checked against
-the step-safety half-planes, as in :mod:`frontview.sim.world_mode`, and makes
-an emergency stop when it fails.
+the step-safety half-planes, as in :mod:`frontview.sim.world_mode`; when it
+fails (the body cannot yet turn or speed up to the safe velocity) the robot
+stops only if standing still leaves it farther from the targets' discs than
+its step does: against targets that walk on, stopping is no refuge.
 
 **What the guarantee assumes**: every target moves straight at the believed
 velocity within a step (true of the simulator's sampled paths with perfect
@@ -55,9 +57,9 @@ class Movers:
 
     positions: FloatArray
     velocities: FloatArray
-    radius: float
+    radius: FloatArray
 
-    def as_tuple(self) -> tuple[FloatArray, FloatArray, float]:
+    def as_tuple(self) -> tuple[FloatArray, FloatArray, FloatArray]:
         """``(positions, velocities, radius)``: the avoidance's ``movers`` argument."""
         return self.positions, self.velocities, self.radius
 
@@ -97,8 +99,8 @@ def open_plane_step(
     space : float
         Personal space, m (> 0).
     movers : Movers
-        The believed targets; ``movers.radius`` is ignored (``space / 2``
-        each for robot and target).
+        The believed targets; the robots count as discs of ``space / 2``, so
+        ``movers.radius`` should be at least the other half.
 
     Returns
     -------
@@ -107,20 +109,20 @@ def open_plane_step(
         step, and how many robots made an emergency stop.
     """
     p = view[:, :2]
-    q, u = movers.positions, movers.velocities
+    q, u, rk = movers.positions, movers.velocities, movers.radius
     r = 0.5 * space
     if not len(q):
         out, moved, turned = team.step(state, command, dt, ~alive)
         return out, moved, turned, 0
     gap = np.hypot(p[:, None, 0] - q[None, :, 0], p[:, None, 1] - q[None, :, 1])
     closing = max_speed[:, None] + np.hypot(u[:, 0], u[:, 1])[None, :]
-    near = alive & (gap < space + closing * max(_TAU, dt)).any(axis=1)
+    near = alive & (gap < r + rk[None, :] + closing * max(_TAU, dt)).any(axis=1)
     if not near.any():
         out, moved, turned = team.step(state, command, dt, ~alive)
         return out, moved, turned, 0
     predicted, _, _ = team.step(view, command, dt, ~alive)
     wanted = (predicted[:, :2] - p) / dt
-    pairs = (q, u, r)
+    pairs = (q, u, rk)
     safe_v = wanted.copy()
     for i in np.flatnonzero(near):  # one robot at a time: robots do not avoid each other here
         safe_v[i] = safe_velocities(p[i:i + 1], wanted[i:i + 1], r, max_speed[i], None, dt=dt,
@@ -139,10 +141,23 @@ def open_plane_step(
     for i in np.flatnonzero(check):
         safe[i] = bool(step_is_safe(p[i:i + 1], hull[i:i + 1], r, max_speed[i], None, dt=dt,
                                     movers=pairs)[0])
-    stop = check & (~safe | (dtheta >= math.pi)) & np.any(mine[:, :2] != view[:, :2], axis=1)
+    unsafe = check & (~safe | (dtheta >= math.pi)) & np.any(mine[:, :2] != view[:, :2], axis=1)
+    if not unsafe.any():
+        return out, moved, turned, 0
+    # against targets that walk on, standing still is no refuge: a robot stops only when
+    # that leaves it farther inside the discs' complement than the step it cannot make safe
+    ahead = q + u * dt
+    stop = unsafe & (_margin(view[:, :2], ahead, space) > _margin(mine[:, :2], ahead, space))
     if not stop.any():
         return out, moved, turned, 0
     out = out.copy()
     out[stop, :3] = state[stop, :3]
     out[stop, 3:] = 0.0
     return out, np.where(stop, 0.0, moved), np.where(stop, 0.0, turned), int(stop.sum())
+
+
+def _margin(points: FloatArray, centres: FloatArray, space: float) -> FloatArray:
+    """Each point's least distance to the centres, less ``space`` (negative: inside a disc)."""
+    gap = np.hypot(points[:, None, 0] - centres[None, :, 0],
+                   points[:, None, 1] - centres[None, :, 1])
+    return np.asarray(gap.min(axis=1) - space)

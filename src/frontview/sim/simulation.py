@@ -67,7 +67,7 @@ from ..targets.visitors import Traffic
 from ..world.navigation import NavigationParams
 from ..world.region import Region
 from .faults import FaultMasks, FaultSchedule
-from ..personal_space import clear_goals
+from ..personal_space import MARGIN, clear_goals
 from .goal_motion import goal_velocities
 from .keep_clear import Movers, open_plane_step
 from .paths import sample_target_paths
@@ -318,6 +318,10 @@ class Simulation:
             raise ParameterError(f"personal_space must be a finite number >= 0 (m), "
                                  f"got {personal_space!r}")
         self.personal_space = float(personal_space)
+        # what placement and avoidance keep: the bodies' tracking lag eats the margin, not s
+        self._keep = self.personal_space * (1.0 + MARGIN)
+        turn = np.broadcast_to(np.asarray(self.limits.max_turn_rate, dtype=np.float64), (m,))
+        self._react = float(np.max(np.where(self.team.exact_velocity, 0.0, math.pi / turn)))
         self.meta = dict(meta or {})
         self.timing: dict[str, float] = {}
         self._started = False
@@ -695,7 +699,7 @@ class Simulation:
         if self.personal_space == 0.0 or not len(believed):
             return goals
         clearance = 0.0 if self._driver is None else self._driver.clearance
-        return clear_goals(goals, believed, observer, self.spec, self.personal_space,
+        return clear_goals(goals, believed, observer, self.spec, self._keep,
                            world=self.world, clearance=clearance)
 
     def _movers(self) -> Movers:
@@ -708,25 +712,26 @@ class Simulation:
         """
         i, dt = self._i, self.config.dt
         if self._driver is None:
-            radius = 0.5 * self.personal_space  # see keep_clear: half each
+            base = 0.5 * self._keep  # see keep_clear: half each
         else:
-            radius = max(self.personal_space - self._driver.params.radius, 0.0)
+            base = max(self._keep - self._driver.params.radius, 0.0)
         t = float(self._times[i])
         if self.tracking is not None:
             conf = self.tracking.tracks.confirmed_tracks()
-            return Movers(conf.positions(t), np.array(conf.velocity[:, :2], dtype=np.float64),
-                          radius)
-        if isinstance(self.estimator, PerfectTargets):
+            pos, vel = conf.positions(t), np.array(conf.velocity[:, :2], dtype=np.float64)
+        elif isinstance(self.estimator, PerfectTargets):
             now, then = self._paths[i, :, :2], self._paths[min(i + 1, len(self._paths) - 1), :, :2]
             here, there = ~np.isnan(now[:, 0]), ~np.isnan(then[:, 0])
             pos = np.where(here[:, None], now, then)[here | there]
             vel = np.where((here & there)[:, None], (then - now) / dt, 0.0)[here | there]
-            return Movers(pos, vel, radius)
-        if self._belief is None:
-            return Movers(np.empty((0, 2)), np.empty((0, 2)), radius)
-        t0, est, vel = self._belief
-        known = ~np.isnan(est[:, 0])
-        return Movers(est[known, :2] + vel[known] * (t - t0), vel[known], radius)
+        elif self._belief is None:
+            pos, vel = np.empty((0, 2)), np.empty((0, 2))
+        else:
+            t0, est, est_vel = self._belief
+            known = ~np.isnan(est[:, 0])
+            pos, vel = est[known, :2] + est_vel[known] * (t - t0), est_vel[known]
+        # a walking target's disc grows by what it walks while a unicycle turns round
+        return Movers(pos, vel, base + self._react * np.hypot(vel[:, 0], vel[:, 1]))
 
     def _tick(self) -> None:
         """One integration step: sense (and plan), pan, record, move."""
@@ -794,7 +799,7 @@ class Simulation:
                 vmax = np.broadcast_to(np.asarray(self.limits.max_speed, dtype=np.float64),
                                        (self.n_robots,))
                 new, moved, turned, stops = open_plane_step(
-                    self.team, state, view, command, alive, dt, vmax, space, self._movers())
+                    self.team, state, view, command, alive, dt, vmax, self._keep, self._movers())
                 self._clear_stops += stops
             else:
                 new, moved, turned = self.team.step(state, command, dt, ~alive)
