@@ -208,7 +208,7 @@ def _best(goal: FloatArray, targets: FloatArray, group: FloatArray, spec: ViewSp
         cand = cand[np.asarray(world.is_free(cand, clearance=clearance), dtype=bool)]
     if not len(cand):
         return goal
-    near = np.hypot(cand[:, 0] - goal[0], cand[:, 1] - goal[1])
+    near = _ties(np.hypot(cand[:, 0] - goal[0], cand[:, 1] - goal[1]), space)
     score = _score(cand, group, spec, world)
     best = cand[np.lexsort((near, -score))[0]]
     # on a disc's boundary: a finer look between its neighbours on that circle
@@ -233,8 +233,14 @@ def _best_of(cand: FloatArray, goal: FloatArray, targets: FloatArray, group: Flo
         ok &= np.asarray(world.is_free(cand, clearance=clearance), dtype=bool)
     cand = cand[ok]
     score = _score(cand, group, spec, world)
-    near = np.hypot(cand[:, 0] - goal[0], cand[:, 1] - goal[1])
+    near = _ties(np.hypot(cand[:, 0] - goal[0], cand[:, 1] - goal[1]), space)
     return np.asarray(cand[np.lexsort((near, -score))[0]], dtype=np.float64)
+
+
+def _ties(near: FloatArray, space: float) -> FloatArray:
+    """Distances to the goal, equal within a millionth of ``s``: on a tie the earlier
+    candidate wins (the radial projections come first)."""
+    return np.floor(near / (space * 1e-6))
 
 
 def _score(cand: FloatArray, group: FloatArray, spec: ViewSpec,

@@ -1,0 +1,142 @@
+"""Personal space in the simulator: goals and motion keep robots clear of targets."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from frontview.config import SimConfig
+from frontview.controllers import TrackingController
+from frontview.errors import ParameterError, ParameterTypeError, ScenarioError
+from frontview.evaluation import ViewSpec
+from frontview.metrics.scores import compute_metrics, min_target_distance
+from frontview.scenario import load_scenario, parse_scenario, simulate
+from frontview.sim import Simulation
+from frontview.targets import ConstantVelocity
+from frontview.world.region import Region
+
+
+class _OnTarget:
+    """A stand-in policy: robot 0's goal is right on target 1, and it watches target 0."""
+
+    def plan(self, robots, targets, **kw):
+        return _Plan(targets[1:2, :2].copy(), len(targets))
+
+
+class _Plan:
+    def __init__(self, goals, k):
+        self.goals, self.k = goals, k
+
+    def robot_goals(self):
+        return self.goals
+
+    def observer(self):
+        return np.array([0] + [-1] * (self.k - 1))
+
+
+def _sim(space, **kw):
+    targets = [ConstantVelocity(start=(0.0, 0.0), velocity=(0.0, 0.0), facing=math.pi / 2),
+               ConstantVelocity(start=(0.0, 1.0), velocity=(0.0, 0.0), facing=-math.pi / 2)]
+    return Simulation(spec=ViewSpec(1.0, 0.2), policy=_OnTarget(),
+                      controller=TrackingController(), robots=[[1.5, 2.0, math.pi]],
+                      targets=targets, config=SimConfig(duration=20.0, dt=0.05, plan_dt=0.5),
+                      personal_space=space, **kw)
+
+
+@pytest.mark.parametrize("body", ["unicycle", "disc"])
+def test_a_robot_whose_goal_is_on_a_standing_target_stops_outside_its_disc(body):
+    trace = _sim(0.5, bodies=body).run(seed=0)
+    gap = np.hypot(*(trace.robots[:, 0, :2] - [0.0, 1.0]).T)
+    assert gap.min() >= 0.5
+    assert gap[-1] < 0.6  # it got there: next to the person, not far off
+    assert np.all(np.hypot(*(trace.goals[1:, 0] - [0.0, 1.0]).T) >= 0.5)
+    assert trace.meta["personal_space"] == 0.5
+    m = compute_metrics(trace)
+    assert m.personal_space == 0.5 and m.min_target_distance == pytest.approx(
+        min(gap.min(), np.hypot(*trace.robots[:, 0, :2].T).min()))
+
+
+def test_without_personal_space_the_robot_drives_onto_the_target():
+    trace = _sim(0.0).run(seed=0)
+    assert np.hypot(*(trace.robots[-1, 0, :2] - [0.0, 1.0])).min() < 0.05
+    assert trace.meta["personal_space"] == 0.0
+    assert compute_metrics(trace).personal_space == 0.0
+
+
+def test_in_a_world_the_navigator_keeps_the_robot_out_of_the_disc():
+    room = Region(boundary=[[-3, -3], [3, -3], [3, 3], [-3, 3]])
+    trace = _sim(0.5, world=room, bodies="disc").run(seed=0)
+    gap = np.hypot(*(trace.robots[:, 0, :2] - [0.0, 1.0]).T)
+    assert gap.min() >= 0.5 and gap[-1] < 0.6
+
+
+def test_bad_personal_space_is_an_error():
+    with pytest.raises(ParameterError, match="personal_space must be a finite number >= 0"):
+        _sim(-0.1)
+    with pytest.raises(ParameterTypeError, match="personal_space must be a number"):
+        _sim("0.5")
+
+
+def _crossing(seed: int, space: float) -> object:
+    """Two people crossing a 4 m x 4 m floor from two sides; three robots start apart."""
+    rng = np.random.default_rng(seed)
+    targets = []
+    for k in range(2):
+        a = k * math.pi / 2 + rng.uniform(-0.3, 0.3)
+        speed = rng.uniform(0.05, 0.1)
+        side = np.array([math.cos(k * math.pi / 2), math.sin(k * math.pi / 2)])
+        start = -2.0 * side + np.array([-side[1], side[0]]) * rng.uniform(-1.2, 1.2)
+        targets.append({"kind": "constant_velocity", "start": start.round(3).tolist(),
+                         "velocity": (speed * np.array([math.cos(a), math.sin(a)])).round(4)
+                         .tolist()})
+    doc = {"name": "crossing", "seed": seed,
+           "sim": {"duration": 40.0, "dt": 0.05, "plan_dt": 0.5},
+           "view": {"d_opt": 0.6, "sigma": 0.12}, "robot_defaults": {"max_speed": 0.25},
+           "robots": [{"position": [-2.5 + 1.0 * i, 2.5]} for i in range(3)],
+           "targets": targets, "personal_space": space}
+    return parse_scenario(doc, file="crossing.yaml")
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_crossing_targets_in_the_open_plane_never_come_closer_than_the_clearance(seed):
+    # robots at 0.25 m/s, people at 0.05-0.1 m/s; without personal space robots come close
+    m = compute_metrics(simulate(_crossing(seed, 0.5), seed=seed))
+    assert m.min_target_distance >= 0.5
+    assert m.mean_evaluation > 0.3
+
+
+def test_crossing_without_personal_space_comes_closer():
+    closest = [compute_metrics(simulate(_crossing(s, 0.0), seed=s)).min_target_distance
+               for s in range(5)]
+    assert min(closest) < 0.5
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_in_a_builtin_world_no_robot_comes_closer_than_the_clearance(seed):
+    # disc bodies (exact velocities): see the report on unicycles and emergency stops
+    sc = load_scenario("office")
+    sc = dataclasses.replace(
+        sc, personal_space=0.5, sim=dataclasses.replace(sc.sim, duration=30.0),
+        robots=tuple(dataclasses.replace(r, body="disc") for r in sc.robots))
+    closest = min_target_distance(simulate(sc, seed=seed))
+    assert closest is not None and closest >= 0.5
+
+
+def test_personal_space_in_scenario_files(tmp_path):
+    doc = {"sim": {"duration": 1.0}, "view": {"d_opt": 0.6, "sigma": 0.12},
+           "robots": [{"position": [0, 0]}],
+           "targets": [{"kind": "constant_velocity", "start": [1, 0], "velocity": [0.1, 0]}]}
+    assert parse_scenario(doc, file="s.yaml").personal_space == 0.0
+    assert parse_scenario({**doc, "personal_space": 0.5}, file="s.yaml").personal_space == 0.5
+    assert parse_scenario({**doc, "personal_space": None}, file="s.yaml").personal_space == 0.0
+    with pytest.raises(ScenarioError, match=r"^s\.yaml: personal_space: expected a distance in "
+                       r"metres in \[0, 1e\+09\], found -0\.5$"):
+        parse_scenario({**doc, "personal_space": -0.5}, file="s.yaml")
+    with pytest.raises(ScenarioError, match=r"^s\.yaml: personal_space: expected a number, "
+                       r"found 'far'$"):
+        parse_scenario({**doc, "personal_space": "far"}, file="s.yaml")
+    with pytest.raises(ScenarioError, match=r"personal_space: expected a finite number"):
+        parse_scenario({**doc, "personal_space": math.inf}, file="s.yaml")
