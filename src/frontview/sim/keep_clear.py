@@ -53,7 +53,7 @@ default obstacle horizon)."""
 
 @dataclass(frozen=True)
 class Movers:
-    """Targets as the avoidance sees them: ``positions (K, 2)``, ``velocities (K, 2)``, ``radius``."""
+    """Targets as the avoidance sees them: positions and velocities ``(K, 2)``, radii ``(K,)``."""
 
     positions: FloatArray
     velocities: FloatArray

@@ -61,13 +61,13 @@ from ..evaluation import ViewSpec
 from ..perception.base import TrackerBase
 from ..perception.estimator import PerfectTargets
 from ..perception.localizer import PerfectLocalizer
+from ..personal_space import MARGIN, clear_goals
 from ..rng import Seed, make_rng
 from ..targets.base import MotionModel
 from ..targets.visitors import Traffic
 from ..world.navigation import NavigationParams
 from ..world.region import Region
 from .faults import FaultMasks, FaultSchedule
-from ..personal_space import MARGIN, clear_goals
 from .goal_motion import goal_velocities
 from .keep_clear import Movers, open_plane_step
 from .paths import sample_target_paths
