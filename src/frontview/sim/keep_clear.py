@@ -49,6 +49,9 @@ _TWO_PI = 2.0 * math.pi
 _TAU = 1.0
 """ORCA's anticipation horizon against targets in the open plane, s (the navigator's
 default obstacle horizon)."""
+_APART = 1e4
+"""Metres between the robots' private frames in one vectorised avoidance call: far beyond
+any reach, and near enough that coordinates keep sub-nanometre precision."""
 
 
 @dataclass(frozen=True)
@@ -122,11 +125,17 @@ def open_plane_step(
         return out, moved, turned, 0
     predicted, _, _ = team.step(view, command, dt, ~alive)
     wanted = (predicted[:, :2] - p) / dt
-    pairs = (q, u, rk)
+    rows = np.flatnonzero(near)
+    # robots do not avoid each other here: each solves its own program, all in one call, in
+    # frames _APART metres apart (each with its own copy of the targets)
+    shift = np.column_stack([np.arange(len(rows)) * _APART, np.zeros(len(rows))])
+    copies = (
+        (q[None] + shift[:, None]).reshape(-1, 2), np.tile(u, (len(rows), 1)),
+        np.tile(rk, len(rows)),
+    )
     safe_v = wanted.copy()
-    for i in np.flatnonzero(near):  # one robot at a time: robots do not avoid each other here
-        safe_v[i] = safe_velocities(p[i:i + 1], wanted[i:i + 1], r, max_speed[i], None, dt=dt,
-                                    obstacle_time_horizon=_TAU, movers=pairs)[0]
+    safe_v[rows] = safe_velocities(p[rows] + shift, wanted[rows], r, max_speed[rows], None,
+                                   dt=dt, obstacle_time_horizon=_TAU, movers=copies)
     changed = np.any(safe_v != wanted, axis=1)
     if changed.any():
         command = np.where(changed[:, None], team.to_velocity(view, safe_v, dt), command)
@@ -138,9 +147,10 @@ def open_plane_step(
     hull = arc_hull(view, mine)
     dtheta = np.abs(np.remainder(mine[:, 2] - view[:, 2] + math.pi, _TWO_PI) - math.pi)
     safe = np.ones(len(p), dtype=bool)
-    for i in np.flatnonzero(check):
-        safe[i] = bool(step_is_safe(p[i:i + 1], hull[i:i + 1], r, max_speed[i], None, dt=dt,
-                                    movers=pairs)[0])
+    which = np.flatnonzero(check)
+    at = np.searchsorted(rows, which)  # checked robots are near ones: their frames
+    safe[which] = step_is_safe(p[which] + shift[at], hull[which] + shift[at][:, None], r,
+                               max_speed[which], None, dt=dt, movers=copies)
     unsafe = check & (~safe | (dtheta >= math.pi)) & np.any(mine[:, :2] != view[:, :2], axis=1)
     if not unsafe.any():
         return out, moved, turned, 0

@@ -1,0 +1,72 @@
+"""The open-plane filter of personal space: frontview.sim.keep_clear.open_plane_step."""
+
+from __future__ import annotations
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from frontview.controllers import TrackingController
+from frontview.dynamics.unicycle import UnicycleLimits
+from frontview.sim.keep_clear import Movers, arc_hull, open_plane_step
+from frontview.sim.team import Team
+
+LIMITS = UnicycleLimits(max_speed=1.0)
+
+
+def _movers(q, u, space):
+    q, u = np.atleast_2d(q).astype(float), np.atleast_2d(u).astype(float)
+    return Movers(q, u, np.full(len(q), 0.5 * space))
+
+
+def test_a_robot_out_of_reach_keeps_its_command_bit_for_bit():
+    team = Team(["unicycle", "disc"], LIMITS)
+    state = team.initial_state(np.array([[0.0, 0.0, 0.0], [1.0, 1.0, 0.0]]))
+    goals = np.array([[1.0, 0.5], [2.0, 1.0]])
+    command = team.to_goals(state, goals, np.zeros((2, 2)), TrackingController(), 0.05)
+    alive = np.ones(2, dtype=bool)
+    out, moved, turned, stops = open_plane_step(
+        team, state, state, command, alive, 0.05, np.ones(2), 0.5,
+        _movers([[50.0, 50.0]], [[0.1, 0.0]], 0.5))
+    ref = team.step(state, command, 0.05, ~alive)
+    assert np.array_equal(out, ref.state) and np.array_equal(moved, ref.distance)
+    assert stops == 0
+
+
+def test_a_disc_robot_driving_through_a_standing_person_goes_round_the_disc():
+    team = Team(["disc"], LIMITS)
+    state = team.initial_state(np.array([[0.0, 0.0, 0.0]]))
+    dt, space = 0.1, 0.5
+    closest = np.inf
+    movers = _movers([[0.55, 0.0]], [[0.0, 0.0]], space)
+    for _ in range(30):
+        command = np.array([[1.0, 0.0]])  # full speed at the person
+        state, _, _, _ = open_plane_step(team, state, state, command, np.ones(1, bool), dt,
+                                         np.ones(1), space, movers)
+        gap = float(np.hypot(*(state[0, :2] - [0.55, 0.0])))
+        assert gap >= space
+        closest = min(closest, gap)
+    assert state[0, 0] > 1.0  # past the person
+    assert closest < space + 0.05  # close by, not in a wide detour
+
+
+@settings(max_examples=60, deadline=None)
+@given(x=st.floats(0.51, 0.9), speed=st.floats(0.0, 0.5), angle=st.floats(-0.5, 0.5))
+def test_a_person_walking_into_a_disc_robot_pushes_it_back(x, speed, angle):
+    team = Team(["disc"], LIMITS)
+    state = team.initial_state(np.array([[0.0, 0.0, 0.0]]))
+    dt, space = 0.05, 0.5
+    q = np.array([[x, 0.0]])
+    u = -speed * np.array([[np.cos(angle), np.sin(angle)]])  # towards the robot, roughly
+    out, _, _, _ = open_plane_step(team, state, state, np.zeros((1, 2)), np.ones(1, bool), dt,
+                                   np.ones(1), space, _movers(q, u, space))
+    # the straight motions of both over the step keep them apart: check a fine sampling
+    for s in np.linspace(0.0, 1.0, 21):
+        robot = state[0, :2] + s * (out[0, :2] - state[0, :2])
+        assert np.hypot(*(robot - (q[0] + s * u[0] * dt))) >= space - 1e-9
+
+
+def test_arc_hull_of_a_straight_step_is_its_end_twice_over():
+    start = np.array([[0.0, 0.0, 0.0]])
+    end = np.array([[0.1, 0.0, 0.0]])
+    assert np.allclose(arc_hull(start, end), [[[0.1, 0.0], [0.05, 0.0]]])
