@@ -30,6 +30,7 @@ def test_a_robot_out_of_reach_keeps_its_command_bit_for_bit():
         _movers([[50.0, 50.0]], [[0.1, 0.0]], 0.5))
     ref = team.step(state, command, 0.05, ~alive)
     assert np.array_equal(out, ref.state) and np.array_equal(moved, ref.distance)
+    assert np.array_equal(turned, ref.turned)
     assert stops == 0
 
 
