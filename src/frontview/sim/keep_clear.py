@@ -9,6 +9,13 @@ confirmed tracks). In a world the navigator takes them
 (:meth:`frontview.sim.world_mode.WorldDriver.step`); the disc of each mover
 there is ``s`` less the robot's radius.
 
+Two margins sit on top of ``s`` in placement and avoidance, never in the
+guarantee or the metrics: ``s (1 + MARGIN)``
+(:data:`frontview.personal_space.MARGIN`, 1 %) and, in a team with
+unicycles, a walking target's disc grows by its speed times ``pi /
+max_turn_rate`` (what it walks while a unicycle turns round): a unicycle
+cannot reverse or turn at once, so it must start giving way earlier.
+
 In the open plane (no navigator) each robot's body first computes its
 command towards its goal as always; the velocity of the step it would make
 is then filtered by :func:`frontview.world.safe_velocities` against the
