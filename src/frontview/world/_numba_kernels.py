@@ -8,8 +8,9 @@ fallback, which tests compare it with): :func:`velocities` those of
 each robot's velocity program is solved by the incremental 2-D linear
 program of RVO2 (``linearProgram1/2``; van den Berg et al., ISRR 2009),
 exact and O(C) expected per robot, instead of enumerating its O(C^2)
-candidate optima; the rare infeasible step-safety program falls back to that
-enumeration (least worst violation), as numpy does.
+candidate optima; the rare infeasible step-safety program (a cornered robot)
+takes the velocity of least worst violation within the speed limit, by the
+candidates of :func:`~frontview.world.avoidance._least_violation`, as numpy does.
 """
 
 from __future__ import annotations
@@ -191,55 +192,57 @@ def _program(a: np.ndarray, b: np.ndarray, c: int, vmax: float, vpx: float, vpy:
 
 
 @njit(cache=True)
+def _worst_line(a: np.ndarray, b: np.ndarray, c: int, x: float, y: float) -> float:
+    lines = -np.inf
+    for i in range(c):
+        lines = max(lines, x * a[i, 0] + y * a[i, 1] - b[i])
+    return lines
+
+
+@njit(cache=True)
 def _least_violation(a: np.ndarray, b: np.ndarray, c: int, vmax: float, vpx: float,
                      vpy: float, tol: float) -> tuple[float, float]:
-    """The enumeration of :func:`avoidance._closest_feasible`, for one robot, in its order."""
-    n = 2 + 3 * c + c * (c - 1) // 2
-    cand = np.empty((n, 2))
-    valid = np.zeros(n, dtype=np.bool_)
-    speed = math.hypot(vpx, vpy)
-    clip = min(1.0, vmax / max(speed, _TINY))
-    cand[0, 0], cand[0, 1] = vpx * clip, vpy * clip
-    cand[1, 0], cand[1, 1] = 0.0, 0.0
-    valid[0] = valid[1] = True
+    """:func:`avoidance._least_violation` for one robot, its candidates in the same order."""
+    cap = vmax + tol  # tol = VEL_RTOL * vmax, as numpy's speed test
+    best, bx, by = _worst_line(a, b, c, 0.0, 0.0), 0.0, 0.0
     for i in range(c):
-        ax, ay, bi = a[i, 0], a[i, 1], b[i]
-        g = ax * vpx + ay * vpy - bi
-        cand[2 + i, 0], cand[2 + i, 1] = vpx - g * ax, vpy - g * ay
-        valid[2 + i] = True
-        h2 = vmax * vmax - bi * bi
-        hh = math.sqrt(max(h2, 0.0))
-        fx, fy = bi * ax, bi * ay
-        cand[2 + c + i, 0], cand[2 + c + i, 1] = fx + hh * -ay, fy + hh * ax
-        cand[2 + 2 * c + i, 0], cand[2 + 2 * c + i, 1] = fx - hh * -ay, fy - hh * ax
-        valid[2 + c + i] = valid[2 + 2 * c + i] = h2 >= 0.0
-    k = 2 + 3 * c
+        norm = max(math.hypot(a[i, 0], a[i, 1]), 1e-300)
+        x, y = -vmax / norm * a[i, 0], -vmax / norm * a[i, 1]
+        if math.hypot(x, y) <= cap:
+            w = _worst_line(a, b, c, x, y)
+            if w < best:
+                best, bx, by = w, x, y
+    for sign in (1.0, -1.0):
+        for i in range(c):
+            for j in range(i + 1, c):
+                dx, dy = a[i, 0] - a[j, 0], a[i, 1] - a[j, 1]
+                e = b[i] - b[j]
+                d2 = max(dx * dx + dy * dy, 1e-300)
+                h2 = vmax * vmax - e * e / d2
+                if h2 < 0.0 or d2 <= 1e-18:
+                    continue
+                h = math.sqrt(h2) / math.sqrt(d2)
+                x, y = e / d2 * dx + sign * h * -dy, e / d2 * dy + sign * h * dx
+                if math.hypot(x, y) <= cap:
+                    w = _worst_line(a, b, c, x, y)
+                    if w < best:
+                        best, bx, by = w, x, y
     for i in range(c):
         for j in range(i + 1, c):
-            det = a[i, 0] * a[j, 1] - a[i, 1] * a[j, 0]
-            if abs(det) > 1e-9:
-                cand[k, 0] = (b[i] * a[j, 1] - b[j] * a[i, 1]) / det
-                cand[k, 1] = (a[i, 0] * b[j] - a[j, 0] * b[i]) / det
-                valid[k] = True
-            k += 1
-    best_cost, best = np.inf, -1
-    least, fallback = np.inf, 0
-    for k in range(n):
-        if not valid[k]:
-            continue
-        x, y = cand[k, 0], cand[k, 1]
-        lines = -np.inf
-        for i in range(c):
-            lines = max(lines, x * a[i, 0] + y * a[i, 1] - b[i])
-        over = math.hypot(x, y) - vmax
-        if max(lines, over) <= tol:
-            cost = (x - vpx) ** 2 + (y - vpy) ** 2
-            if cost < best_cost:
-                best_cost, best = cost, k
-        if over <= tol and lines < least:
-            least, fallback = lines, k
-    pick = best if best >= 0 else fallback
-    return cand[pick, 0], cand[pick, 1]
+            for k in range(j + 1, c):
+                d1x, d1y = a[i, 0] - a[j, 0], a[i, 1] - a[j, 1]
+                d2x, d2y = a[i, 0] - a[k, 0], a[i, 1] - a[k, 1]
+                e1, e2 = b[i] - b[j], b[i] - b[k]
+                det = d1x * d2y - d1y * d2x
+                if abs(det) <= 1e-12:
+                    continue
+                x = (e1 * d2y - e2 * d1y) / det
+                y = (d1x * e2 - d2x * e1) / det
+                if math.hypot(x, y) <= cap:
+                    w = _worst_line(a, b, c, x, y)
+                    if w < best:
+                        best, bx, by = w, x, y
+    return bx, by
 
 
 @njit(cache=True)

@@ -206,6 +206,59 @@ def _closest_feasible(
     return cand[np.arange(m), pick], found
 
 
+def _least_violation(
+    a: FloatArray, b: FloatArray, active: np.ndarray, vmax: FloatArray
+) -> FloatArray:
+    """Per robot, the ``v`` with ``|v| <= vmax`` that minimises ``max_c (a_c . v - b_c)``.
+
+    For a program with no feasible point (a robot cornered by walls, robots and
+    movers), the velocity that breaks its worst half-plane least. The objective
+    is convex and piecewise linear, so its minimum over the disc lies where one
+    piece meets the circle at its steepest descent (``-vmax a_c / |a_c|``), where
+    two pieces are equal on the circle, or where three are equal inside it (or
+    at 0 when nothing is active); every such point is a candidate, and the best
+    one within the speed limit is taken (the lowest candidate on ties).
+    """
+    m, c, _ = a.shape
+    norm = np.maximum(np.hypot(a[..., 0], a[..., 1]), 1e-300)
+    cands = [np.zeros((m, 1, 2)), -(vmax[:, None] / norm)[..., None] * a]
+    valid = [np.ones((m, 1), dtype=bool), active]
+    if c > 1:
+        i, j = np.triu_indices(c, 1)
+        d = a[:, i] - a[:, j]
+        e = b[:, i] - b[:, j]
+        d2 = np.maximum((d * d).sum(-1), 1e-300)
+        foot = (e / d2)[..., None] * d
+        h2 = vmax[:, None] ** 2 - e * e / d2
+        along = (np.sqrt(np.maximum(h2, 0.0)) / np.sqrt(d2))[..., None] * np.stack(
+            [-d[..., 1], d[..., 0]], axis=-1)
+        ok = active[:, i] & active[:, j] & (h2 >= 0.0) & (d2 > 1e-18)
+        cands += [foot + along, foot - along]
+        valid += [ok, ok]
+    if c > 2:
+        i, j, k = (np.asarray(x) for x in zip(*_triples(c), strict=True))
+        d1, d2_ = a[:, i] - a[:, j], a[:, i] - a[:, k]
+        e1, e2 = b[:, i] - b[:, j], b[:, i] - b[:, k]
+        det = d1[..., 0] * d2_[..., 1] - d1[..., 1] * d2_[..., 0]
+        ok = active[:, i] & active[:, j] & active[:, k] & (np.abs(det) > 1e-12)
+        sdet = np.where(ok, det, 1.0)
+        x = (e1 * d2_[..., 1] - e2 * d1[..., 1]) / sdet
+        y = (d1[..., 0] * e2 - d2_[..., 0] * e1) / sdet
+        cands.append(np.stack([x, y], axis=-1))
+        valid.append(ok)
+    cand = np.concatenate(cands, axis=1)
+    ok = np.concatenate(valid, axis=1)
+    excess = np.einsum("mnk,mck->mnc", cand, a) - b[:, None, :]
+    lines = np.where(active[:, None, :], excess, -np.inf).max(axis=-1, initial=-np.inf)
+    inside = np.hypot(cand[..., 0], cand[..., 1]) <= vmax[:, None] * (1.0 + VEL_RTOL)
+    pick = np.argmin(np.where(ok & inside, lines, np.inf), axis=1)
+    return cand[np.arange(m), pick]
+
+
+def _triples(c: int) -> list[tuple[int, int, int]]:
+    return [(i, j, k) for i in range(c) for j in range(i + 1, c) for k in range(j + 1, c)]
+
+
 def safe_velocities(
     positions: Any,
     preferred_velocities: Any,
@@ -399,9 +452,12 @@ def safe_velocities(
     v, found = _closest_feasible(vp, a, b, on, vmax)
     if not found.all():
         # ORCA over-constrains this robot: keep only the step-safety half-planes
-        redo = ~found
-        v_safe, _ = _closest_feasible(vp[redo], a[redo][:, is_hard], b[redo][:, is_hard],
-                                      on[redo][:, is_hard], vmax[redo])
+        redo = np.flatnonzero(~found)
+        ha, hb, hon = a[redo][:, is_hard], b[redo][:, is_hard], on[redo][:, is_hard]
+        v_safe, ok = _closest_feasible(vp[redo], ha, hb, hon, vmax[redo])
+        if not ok.all():  # cornered: the least worst violation within the speed limit
+            bad = ~ok
+            v_safe[bad] = _least_violation(ha[bad], hb[bad], hon[bad], vmax[redo][bad])
         v[redo] = v_safe
     return v
 
