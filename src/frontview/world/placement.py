@@ -27,6 +27,7 @@ point returns the free point nearest to its unconstrained optimum, score 0 and
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -34,14 +35,34 @@ import numpy as np
 from .._validate import FloatArray, as_points
 from ..errors import InputShapeError, ParameterError
 from ..evaluation import ViewSpec, evaluate
-from ..placement import UNIQUE_RTOL, Placement, PlacementBatch, optimal_positions
+from ..placement import (
+    UNIQUE_RTOL,
+    Placement,
+    PlacementBatch,
+    front_optima,
+    optimal_positions,
+)
 from .region import Region
-from .visibility import Viewsheds
+from .visibility import NearSight, Viewsheds
 
-__all__ = ["optimal_position_in", "optimal_positions_in"]
+__all__ = ["METHODS", "optimal_position_in", "optimal_positions_in"]
+
+METHODS = ("auto", "search")
+"""``method`` of :func:`optimal_positions_in`: ``"auto"`` takes the open-plane optimum
+where it is provably the answer and searches the other groups; ``"search"`` searches all."""
 
 TWO_PI = 2.0 * math.pi
 _MAX_CALLS = 40  # objective calls of one compass search or one slide
+#: The shortcut checks the band E >= (1 - this * unique_rtol) E* (twice the uniqueness band).
+_BAND_RTOL_FACTOR = 2.0
+#: Region.eroded mitres convex corners; shapely's mitre limit bounds their reach (clearances).
+_MITRE_LIMIT = 5.0
+#: Least open-plane score the shortcut trusts (at 4e-4 a lesser maximum was seen).
+_SHORTCUT_MIN_SCORE = 0.01
+#: Spacing of the band's samples, in grid spacings (the search's own grid has 1).
+_BAND_SPACING = 1.0
+#: Final step of the climbs that only look for a runner-up, in grid spacings.
+_RUNNER_XTOL = 1e-4
 _GOLDEN = math.pi * (3.0 - math.sqrt(5.0))
 _COMPASS = np.stack(
     [np.cos(np.arange(8) * math.pi / 4), np.sin(np.arange(8) * math.pi / 4)], axis=-1
@@ -66,10 +87,16 @@ def _as_groups(targets: Any, mask: Any) -> tuple[FloatArray, np.ndarray]:
 
 
 class _Objective:
-    """Eq. (5) of each group on the feasible set; -1 outside it. Points are (B, S, 2)."""
+    """Eq. (5) of each group on the feasible set; -1 outside it. Points are (B, S, 2).
+
+    ``sight`` answers the line-of-sight queries (observer ``b * K + j`` is target
+    ``j`` of group ``b``), built by ``sight(observers)``; by default
+    :class:`Viewsheds` of all of them.
+    """
 
     def __init__(
-        self, world: Region, tgt: FloatArray, mask: np.ndarray, spec: ViewSpec, clearance: float
+        self, world: Region, tgt: FloatArray, mask: np.ndarray, spec: ViewSpec, clearance: float,
+        sight: Callable[[FloatArray], Viewsheds | NearSight] | None = None,
     ) -> None:
         b = tgt.shape[0]
         first = mask.argmax(axis=1)
@@ -77,36 +104,54 @@ class _Objective:
         self.filled = np.where(mask[..., None], tgt, tgt[np.arange(b), first][:, None])
         self.mask = mask[:, None, :]
         self.world, self.spec, self.clearance = world, spec, clearance
-        self.viewsheds = Viewsheds(world, self.filled[..., :2].reshape(-1, 2))
+        obs = self.filled[..., :2].reshape(-1, 2)
+        self.sight = Viewsheds(world, obs) if sight is None else sight(obs)
         self.calls = 0
+
+    def scores(self, p: FloatArray) -> FloatArray:
+        """Eq. (5) of points (B, S, 2) for their groups, ignoring walls (the fov cut included)."""
+        return _eq5(p, self.filled[:, None], self.mask, self.spec)
+
+    def scores_at(self, rows: np.ndarray, pts: FloatArray) -> FloatArray:
+        """:meth:`scores` of points (n, 2), each for its group ``rows`` (n,)."""
+        return _eq5(pts, self.filled[rows], self.mask[rows, 0], self.spec)
+
+    def feasible(self, rows: np.ndarray, pts: FloatArray) -> np.ndarray:
+        """Whether points (n, 2) are free and see every target of their groups ``rows`` (n,)."""
+        ok = np.asarray(self.world.is_free(pts, clearance=self.clearance), dtype=bool)
+        k = self.filled.shape[1]
+        # the kernel skips re-validating arrays this class built itself
+        which = rows[ok][:, None] * k + np.arange(k)  # (n, K) observer of each pair
+        obs = self.sight.observers
+        dx = (pts[ok][:, 0:1] - obs[which, 0]).ravel()
+        dy = (pts[ok][:, 1:2] - obs[which, 1]).ravel()
+        ok[ok] = self.sight._seen(dx, dy, which.ravel()).reshape(-1, k).all(axis=-1)
+        return ok
 
     def __call__(self, p: FloatArray, floor: FloatArray | None = None) -> FloatArray:
         """Scores of points (B, S, 2); with ``floor`` (B, S), points scoring no more
         than it are returned as -1 without the (costlier) feasibility test."""
         self.calls += p.shape[0] * p.shape[1]
-        spec = self.spec
-        e = np.asarray(evaluate(p[:, :, None, :], self.filled[:, None], spec))
-        e = np.where(self.mask, e, 1.0).prod(axis=-1)
-        if spec.fov is not None and spec.fov < TWO_PI:
-            d = self.filled[:, None, :, :2] - p[:, :, None, :]
-            bearings = np.sort(np.arctan2(d[..., 1], d[..., 0]), axis=-1)
-            gaps = np.diff(bearings, axis=-1, append=bearings[..., :1] + TWO_PI)
-            e = np.where(TWO_PI - gaps.max(axis=-1) <= spec.fov + 1e-12, e, 0.0)
+        e = self.scores(p)
         out = np.full(e.shape, -1.0)
         test = np.ones(e.shape, dtype=bool) if floor is None else e > floor
         rows, cols = np.nonzero(test)
         if rows.size:
-            pts = p[rows, cols]
-            ok = np.asarray(self.world.is_free(pts, clearance=self.clearance), dtype=bool)
-            k = self.filled.shape[1]
-            # the kernel skips re-validating arrays this class built itself
-            which = rows[ok][:, None] * k + np.arange(k)  # (n, K) observer of each pair
-            obs = self.viewsheds.observers
-            dx = (pts[ok][:, 0:1] - obs[which, 0]).ravel()
-            dy = (pts[ok][:, 1:2] - obs[which, 1]).ravel()
-            ok[ok] = self.viewsheds._seen(dx, dy, which.ravel()).reshape(-1, k).all(axis=-1)
+            ok = self.feasible(rows, p[rows, cols])
             out[rows[ok], cols[ok]] = e[rows[ok], cols[ok]]
         return out
+
+
+def _eq5(p: FloatArray, filled: FloatArray, mask: np.ndarray, spec: ViewSpec) -> FloatArray:
+    """Eq. (5) of points (..., 2) for groups (..., K, 3) with real entries ``mask`` (..., K)."""
+    e = np.asarray(evaluate(p[..., None, :], filled, spec))
+    e = np.where(mask, e, 1.0).prod(axis=-1)
+    if spec.fov is not None and spec.fov < TWO_PI:
+        d = filled[..., :2] - p[..., None, :]
+        bearings = np.sort(np.arctan2(d[..., 1], d[..., 0]), axis=-1)
+        gaps = np.diff(bearings, axis=-1, append=bearings[..., :1] + TWO_PI)
+        e = np.where(TWO_PI - gaps.max(axis=-1) <= spec.fov + 1e-12, e, 0.0)
+    return e
 
 
 def _polar_candidates(anchor: FloatArray, spec: ViewSpec, h: float) -> tuple[FloatArray, int]:
@@ -251,6 +296,8 @@ def _solve_in(
     spacing: float | None,
     n_starts: int,
     xtol: float | None,
+    method: str = "auto",
+    unconstrained: PlacementBatch | None = None,
 ) -> dict[str, Any]:
     if not 0 <= unique_rtol < 1:
         raise ParameterError(f"unique_rtol must be in [0, 1), got {unique_rtol!r}")
@@ -260,12 +307,174 @@ def _solve_in(
         raise ParameterError(f"spacing must be a finite number > 0, got {spacing!r}")
     if not isinstance(n_starts, int) or n_starts < 1:
         raise ParameterError(f"n_starts must be an integer >= 1, got {n_starts!r}")
+    if method not in METHODS:
+        raise ParameterError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
     h = spec.sigma / 2.0 if spacing is None else float(spacing)
     tol = 1e-7 * spec.d_opt if xtol is None else float(xtol)
     b = tgt.shape[0]
+    free = _unconstrained(tgt, mask, spec, unique_rtol, unconstrained)
+    opts = {"clearance": clearance, "unique_rtol": unique_rtol, "h": h, "tol": tol,
+            "n_starts": n_starts}
+    if method == "search":
+        objective = _Objective(world, tgt, mask, spec, clearance)
+        out = _search(world, tgt, mask, spec, objective, free["positions"], **opts)
+        out["shortcut"] = np.zeros(b, dtype=bool)
+        return out
+    sure, here = _shortcut(world, tgt, mask, spec, free, clearance=clearance,
+                           unique_rtol=unique_rtol, h=h)
+    out = {
+        "positions": free["positions"].copy(),
+        "scores": free["scores"].copy(),
+        "unique": free["unique"].copy(),
+        "runner_up": free["runner_up"].copy(),
+        "n_maxima": free["n_maxima"].copy(),
+        "converged": np.ones(b, dtype=bool),
+        "feasible": np.ones(b, dtype=bool),
+        "nit": 0,
+        "nfev": b,
+        "unconstrained": free["positions"],
+        "shortcut": sure,
+    }
+    keys = ("positions", "scores", "unique", "runner_up", "n_maxima", "converged", "feasible")
+    for rest, known in ((np.flatnonzero(~sure & ~here), False),
+                        (np.flatnonzero(~sure & here), True)):
+        if not rest.size:
+            continue
+        sub = tgt[rest], mask[rest]
+        objective = _Objective(world, *sub, spec, clearance)
+        part = _search(world, *sub, spec, objective, free["positions"][rest], **opts,
+                       best_known=free["scores"][rest] if known else None)
+        for key in keys:
+            out[key][rest] = part[key]
+        out["nit"] += part["nit"]
+        out["nfev"] += part["nfev"] - rest.size
+        out["search"] = (rest, part)
+    return out
+
+
+def _unconstrained(
+    tgt: FloatArray, mask: np.ndarray, spec: ViewSpec, unique_rtol: float,
+    given: PlacementBatch | None,
+) -> dict[str, Any]:
+    """The open-plane optima of eq. (4): one-target groups in closed form, the rest by
+    :func:`frontview.optimal_positions`, unless the caller has them (``given``)."""
+    b = tgt.shape[0]
+    if given is not None:
+        if not isinstance(given, PlacementBatch) or len(given) != b:
+            raise ParameterError(
+                f"unconstrained must be a PlacementBatch of the {b} groups, got {given!r}")
+        return {"positions": np.asarray(given.positions, dtype=np.float64),
+                "scores": np.asarray(given.scores, dtype=np.float64),
+                "unique": np.asarray(given.unique, dtype=bool),
+                "runner_up": np.asarray(given.runner_up_scores, dtype=np.float64),
+                "n_maxima": np.asarray(given.n_maxima)}
+    out = {"positions": np.empty((b, 2)), "scores": np.empty(b),
+           "unique": np.ones(b, dtype=bool), "runner_up": np.zeros(b),
+           "n_maxima": np.ones(b, dtype=np.int64)}
+    one = mask.sum(axis=1) == 1
+    if one.any():  # one target: straight in front of it, the only maximum
+        rows = np.flatnonzero(one)
+        out["positions"][rows], out["scores"][rows] = front_optima(
+            tgt[rows, mask[rows].argmax(axis=1)], spec)
+    if not one.all():
+        rows = np.flatnonzero(~one)
+        batch = optimal_positions(tgt[rows], spec, mask=mask[rows], unique_rtol=unique_rtol)
+        out["positions"][rows], out["scores"][rows] = batch.positions, batch.scores
+        out["unique"][rows], out["runner_up"][rows] = batch.unique, batch.runner_up_scores
+        out["n_maxima"][rows] = batch.n_maxima
+    return out
+
+
+def _band_floor(spec: ViewSpec) -> float:
+    """A level above which eq. (5) is 0 beyond ``spec.reach`` of every target."""
+    if spec.max_range is not None and spec.reach >= spec.max_range:
+        return 0.0  # E = 0 beyond max_range
+    return math.exp(-0.5 * ((spec.reach - spec.d_opt) / spec.sigma) ** 2)
+
+
+def _shortcut(
+    world: Region, tgt: FloatArray, mask: np.ndarray, spec: ViewSpec, free: dict[str, Any], *,
+    clearance: float, unique_rtol: float, h: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Groups (B,) whose open-plane optimum is also the answer in the region, and those
+    where it is feasible (the answer, its uniqueness unsettled).
+
+    That optimum ``p*`` (score ``E*``) is feasible, and unique in the open
+    plane; then no feasible point scores more, and the placement is unique
+    in the region too unless the feasible set's edge cuts the band ``E >= (1 -
+    rtol) E*`` around ``p*`` (a shadow or a wall across it leaves a second,
+    constrained maximum on its far side). The band, widened to ``E >= (1 - 2
+    rtol) E*``, lies in the annulus and wedge where the first target's
+    distance and facing terms reach that level (each factor of eq. 5 is at
+    most 1); it is checked on samples of that sector, ``h`` apart (as the search's grid),
+    unless no wall comes within reach of any target of the group (then it
+    is free and in view as a whole). Every other group takes the full search.
+    """
+    b, k = mask.shape
+    level = (1.0 - _BAND_RTOL_FACTOR * unique_rtol) * free["scores"]
+    # walls within reach of a target, or of a point within reach, by a mitre's length
+    radius = spec.reach + _MITRE_LIMIT * clearance + 1e-9 * world.diameter
+    objective = _Objective(world, tgt, mask, spec, clearance,
+                           sight=lambda obs: NearSight(world, obs, radius=radius))
+    here = objective.feasible(np.arange(b), free["positions"])
+    sure = here & free["unique"] & (level > _band_floor(spec))
+    # the open-plane seeds aim at maxima that matter; below this they may miss the best
+    sure &= free["scores"] >= _SHORTCUT_MIN_SCORE
+    assert isinstance(objective.sight, NearSight)
+    clear = objective.sight.clear.reshape(-1, k).all(axis=1)  # padding repeats a real target
+    check = np.flatnonzero(sure & ~clear)
+    if check.size:
+        sure[check] = _band_feasible(objective, check, level[check], h)
+    return sure, here
+
+
+def _band_feasible(objective: _Objective, rows: np.ndarray, level: FloatArray,
+                   h: float) -> np.ndarray:
+    """Whether every sample of eq. (5) >= ``level`` near each group ``rows`` is feasible."""
+    spec = objective.spec
+    anchor = objective.filled[rows, 0]  # the first real target (padding repeats it)
+    width = spec.sigma * np.sqrt(-2.0 * np.log(level))
+    r0 = np.maximum(spec.d_opt - width, 0.0)
+    r1 = spec.d_opt + width
+    if spec.max_range is not None:
+        r1 = np.minimum(r1, spec.max_range)
+    half = np.arccos(np.clip(2.0 * level - 1.0, -1.0, 1.0))  # E_facing >= level
+    step = _BAND_SPACING * h
+    n_r = np.ceil((r1 - r0) / step).astype(np.int64) + 1
+    n_a = np.ceil(2.0 * half * r1 / step).astype(np.int64) + 1
+    count = n_r * n_a
+    g = np.repeat(np.arange(rows.size), count)  # sample -> group (of rows)
+    j = np.arange(int(count.sum())) - np.repeat(np.cumsum(count) - count, count)
+    ir, ia = j // n_a[g], j % n_a[g]
+    rad = r0[g] + (r1 - r0)[g] * ir / np.maximum(n_r[g] - 1, 1)
+    psi = anchor[g, 2] + spec.facing_offset
+    ang = psi - half[g] + 2.0 * half[g] * ia / np.maximum(n_a[g] - 1, 1)
+    pts = anchor[g, :2] + rad[:, None] * np.stack([np.cos(ang), np.sin(ang)], axis=-1)
+    sub = rows[g]
+    e = objective.scores_at(sub, pts)
+    inside = e >= level[g]
+    ok = np.ones(rows.size, dtype=bool)
+    if inside.any():
+        bad = ~objective.feasible(sub[inside], pts[inside])
+        ok[np.unique(g[inside][bad])] = False
+    return ok
+
+
+def _search(
+    world: Region, tgt: FloatArray, mask: np.ndarray, spec: ViewSpec, objective: _Objective,
+    free_pos: FloatArray, *, clearance: float, unique_rtol: float, h: float, tol: float,
+    n_starts: int, best_known: FloatArray | None = None,
+) -> dict[str, Any]:
+    """The full search of the module docstring (stages 1-3) for B groups.
+
+    With ``best_known`` (B,), the score of the feasible ``free_pos``, that
+    point is the answer and only its runner-up is sought: the climbs stop at a
+    step of ``1e-4 h`` (the runner-up's score decides uniqueness, not its place).
+    """
+    if best_known is not None:
+        tol = max(tol, _RUNNER_XTOL * h)
+    b = tgt.shape[0]
     rows = np.arange(b)
-    objective = _Objective(world, tgt, mask, spec, clearance)
-    free_pos = optimal_positions(tgt, spec, mask=mask).positions  # (B, 2)
     anchor = tgt[rows, mask.argmax(axis=1), :2]
     cand, n_a = _polar_candidates(anchor, spec, h)
     cval = objective(cand)
@@ -284,6 +493,8 @@ def _solve_in(
     pts, val, n_slide = _slide_along_edges(objective, pts, val, h, tol)
     pts, val, n_climb, done = _compass_search(objective, pts, val, h / 8.0, tol, max_calls=20)
     nit += n_slide + n_climb
+    if best_known is not None:  # the climb from the optimum only met rounding noise
+        pts[:, 0], val[:, 0], done[:, 0] = free_pos, best_known, True
     # merge maxima closer than the grid spacing, best first
     valid = val >= 0.0
     order = np.argsort(-np.where(valid, val, -np.inf), axis=1, kind="stable")
@@ -329,6 +540,8 @@ def optimal_positions_in(
     spacing: float | None = None,
     n_starts: int = 6,
     xtol: float | None = None,
+    method: str = "auto",
+    unconstrained: PlacementBatch | None = None,
 ) -> PlacementBatch:
     """Place one camera for each of B target groups, inside the region and in view of its group.
 
@@ -352,13 +565,24 @@ def optimal_positions_in(
         Grid maxima refined per group (plus the unconstrained optimum).
     xtol : float, optional
         Final compass step; default ``1e-7 * d_opt``.
+    method : {"auto", "search"}, optional
+        ``"auto"`` (default) returns the open-plane optimum of a group where
+        it is feasible and no edge of the feasible set cuts the band of near
+        ties around it (see :data:`METHODS`), and searches the other groups;
+        ``"search"`` searches every group.
+    unconstrained : PlacementBatch, optional
+        The groups' open-plane placements (:func:`frontview.optimal_positions`
+        with the same ``unique_rtol``), if the caller has them; default:
+        computed here.
 
     Returns
     -------
     PlacementBatch
         As :func:`frontview.optimal_positions`; ``extra["feasible"]`` (B,) says
-        which groups have a feasible point (the others score 0) and
-        ``extra["unconstrained"]`` holds the unconstrained optima.
+        which groups have a feasible point (the others score 0),
+        ``extra["unconstrained"]`` holds the unconstrained optima and
+        ``extra["shortcut"]`` (B,) marks the groups answered by them (their
+        ``runner_up_scores`` are the open plane's).
 
     Examples
     --------
@@ -375,7 +599,8 @@ def optimal_positions_in(
     tgt, m = _as_groups(targets, mask)
     out = _solve_in(
         world, tgt, m, spec, clearance=clearance, unique_rtol=unique_rtol,
-        spacing=spacing, n_starts=n_starts, xtol=xtol,
+        spacing=spacing, n_starts=n_starts, xtol=xtol, method=method,
+        unconstrained=unconstrained,
     )
     return PlacementBatch(
         positions=out["positions"],
@@ -385,7 +610,8 @@ def optimal_positions_in(
         n_maxima=out["n_maxima"],
         n_iterations=int(out["nit"]),
         converged=out["converged"],
-        extra={"feasible": out["feasible"], "unconstrained": out["unconstrained"]},
+        extra={"feasible": out["feasible"], "unconstrained": out["unconstrained"],
+               "shortcut": out["shortcut"]},
     )
 
 
@@ -399,6 +625,7 @@ def optimal_position_in(
     spacing: float | None = None,
     n_starts: int = 6,
     xtol: float | None = None,
+    method: str = "auto",
 ) -> Placement:
     """The best free position that sees all ``targets``, eqs. (4)-(5) restricted to the region.
 
@@ -407,7 +634,7 @@ def optimal_position_in(
     world : Region
     targets : array_like, shape (K, 3) or (3,)
     spec : ViewSpec
-    clearance, unique_rtol, spacing, n_starts, xtol
+    clearance, unique_rtol, spacing, n_starts, xtol, method
         As :func:`optimal_positions_in`.
 
     Returns
@@ -437,16 +664,24 @@ def optimal_position_in(
         raise InputShapeError(f"targets must have shape (K, 3) with K >= 1, got shape {tgt.shape}")
     out = _solve_in(
         world, tgt[None], np.ones((1, len(tgt)), dtype=bool), spec, clearance=clearance,
-        unique_rtol=unique_rtol, spacing=spacing, n_starts=n_starts, xtol=xtol,
+        unique_rtol=unique_rtol, spacing=spacing, n_starts=n_starts, xtol=xtol, method=method,
     )
-    keep = out["first"][0]
+    if "search" in out:  # the maxima the search found
+        part = out["search"][1]
+        keep = part["first"][0]
+        maxima, maxima_scores = part["points"][0][keep], part["point_scores"][0][keep]
+    elif "points" in out:
+        keep = out["first"][0]
+        maxima, maxima_scores = out["points"][0][keep], out["point_scores"][0][keep]
+    else:  # the open-plane optimum
+        maxima, maxima_scores = out["positions"][:1], out["scores"][:1]
     feasible = bool(out["feasible"][0])
     return Placement(
         position=out["positions"][0],
         score=float(out["scores"][0]),
         unique=bool(out["unique"][0]),
-        maxima=out["points"][0][keep],
-        maxima_scores=out["point_scores"][0][keep],
+        maxima=maxima,
+        maxima_scores=maxima_scores,
         n_iterations=int(out["nit"]),
         n_evaluations=int(out["nfev"]),
         converged=bool(out["converged"][0]),

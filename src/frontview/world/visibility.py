@@ -32,10 +32,16 @@ from shapely.geometry import Polygon
 from .._validate import FloatArray, as_points, scalar_or_array
 from ..errors import ParameterError, ParameterTypeError
 from ..evaluation import ViewSpec, evaluate, evaluate_combined
-from ._geometry import CHUNK_ELEMENTS, point_segment_distance, segments_cross
+from ._geometry import (
+    CHUNK_ELEMENTS,
+    closest_points_on_segments,
+    point_segment_distance,
+    segments_cross,
+)
 from .region import Region
 
 __all__ = [
+    "NearSight",
     "Viewsheds",
     "evaluate_combined_visible",
     "evaluate_in_view",
@@ -250,6 +256,132 @@ class Viewsheds:
             pts = np.stack(ring, axis=1).reshape(-1, 2)  # wedge start, wedge end, ...
             out.append(shapely.make_valid(Polygon(pts)).buffer(0))
         return out
+
+
+class NearSight:
+    """Line of sight from K observers through the walls near each of them only.
+
+    A segment of length at most ``radius`` from an observer can only cross
+    edges within ``radius`` of it; in a large world these are a few of its
+    edges, so a query tests those (padded to the longest list with a
+    zero-length edge, which never crosses) instead of all of them, and costs
+    no per-observer build beyond one point-to-edge distance table. Longer
+    segments are tested against every edge. The test is that of
+    :func:`line_of_sight` with ``method="segments"``: the segment must not
+    properly cross an edge, and the observer must be in the free space (the
+    other end's freeness is the caller's test, as for :class:`Viewsheds`).
+
+    Parameters
+    ----------
+    world : Region
+    observers : array_like, shape (K, 2)
+    radius : float
+        Longest segment answered from the near edges alone, metres (> 0).
+
+    Attributes
+    ----------
+    observers : ndarray, shape (K, 2)
+    free : ndarray of bool, shape (K,)
+    clear : ndarray of bool, shape (K,)
+        True where no edge is within ``radius``: the disc of that radius
+        around the observer lies in the free space.
+
+    Examples
+    --------
+    >>> room = Region(boundary=[[0, 0], [8, 0], [8, 4], [0, 4]],
+    ...               obstacles=[[[3, 1.5], [5, 1.5], [5, 2.5], [3, 2.5]]])
+    >>> ns = NearSight(room, [[1.0, 2.0], [6.5, 0.5]], radius=3.0)
+    >>> ns.visible([[7.0, 2.0], [7.0, 3.8], [2.0, 2.0]], 0)
+    array([False,  True,  True])
+    >>> ns.clear.tolist()
+    [False, False]
+    >>> NearSight(room, [[1.0, 2.0]], radius=0.0)
+    Traceback (most recent call last):
+    ...
+    frontview.errors.ParameterError: radius must be a finite number > 0, got 0.0
+    """
+
+    def __init__(self, world: Region, observers: Any, *, radius: float) -> None:
+        obs = as_points(observers, "observers", 2)
+        if obs.ndim != 2:
+            raise ParameterError(f"observers must have shape (K, 2), got shape {obs.shape}")
+        if not (isinstance(radius, int | float) and math.isfinite(radius) and radius > 0):
+            raise ParameterError(f"radius must be a finite number > 0, got {radius!r}")
+        self.world = world
+        self.observers = obs
+        self.radius = float(radius)
+        edges = world.edges
+        n_e = len(edges)
+        # one zero-length edge at the end pads the lists: its orientations are all 0
+        self._edges = np.concatenate([edges, np.zeros((1, 2, 2))])
+        near = closest_points_on_segments(obs, edges)[2] <= self.radius  # (K, E)
+        counts = near.sum(axis=1)
+        width = max(1, int(counts.max(initial=0)))
+        order = np.argsort(~near, axis=1, kind="stable")[:, :width]  # near edges first
+        keep = np.take_along_axis(near, order, axis=1)
+        self._near = np.where(keep, order, n_e)  # (K, width); n_e is the padding edge
+        self.clear = counts == 0
+        self.free = np.asarray(shapely.intersects_xy(world.free_space, obs[:, 0], obs[:, 1]),
+                               dtype=bool)
+
+    def __len__(self) -> int:
+        return len(self.observers)
+
+    def __repr__(self) -> str:
+        return (f"NearSight(n_observers={len(self)}, radius={self.radius:g}, "
+                f"max_near_edges={self._near.shape[1]})")
+
+    def visible(self, points: Any, which: Any) -> np.ndarray:
+        """Whether each point sees its observer ``which`` (broadcast against ``points``).
+
+        Returns
+        -------
+        ndarray of bool, shape of the broadcast of ``points.shape[:-1]`` and ``which``
+        """
+        pts = as_points(points, "points", 2)
+        idx = np.asarray(which)
+        if idx.dtype.kind not in "iu":
+            raise ParameterTypeError(
+                f"which must hold integer observer indices, got dtype {idx.dtype}")
+        if idx.size and (idx.min() < 0 or idx.max() >= len(self)):
+            raise IndexError(f"which must be in [0, {len(self)}), got {idx.min()}..{idx.max()}")
+        shape = np.broadcast_shapes(pts.shape[:-1], idx.shape)
+        w = np.broadcast_to(idx, shape).ravel()
+        p = np.broadcast_to(pts, (*shape, 2)).reshape(-1, 2)
+        d = p - self.observers[w]
+        return self._seen(d[:, 0], d[:, 1], w).reshape(shape)
+
+    def _seen(self, dx: FloatArray, dy: FloatArray, w: np.ndarray) -> np.ndarray:
+        """The kernel, as :meth:`Viewsheds._seen`: offsets ``p - o_w`` and observer indices."""
+        o = self.observers[w]
+        px, py = o[:, 0] + dx, o[:, 1] + dy
+        out = self.free[w].copy()
+        far = dx * dx + dy * dy > self.radius * self.radius
+        near = out & ~far
+        if near.any():
+            e = self._edges[self._near[w[near]]]  # (n, L, 2, 2)
+            out[near] = ~_crosses(px[near, None], py[near, None], o[near, 0, None],
+                                  o[near, 1, None], e)
+        far &= out
+        if far.any():  # rare: a long segment, every edge
+            p = np.column_stack([px[far], py[far]])
+            out[far] = ~segments_cross(p, o[far], self.world.edges)
+        return out
+
+
+def _crosses(px: FloatArray, py: FloatArray, qx: FloatArray, qy: FloatArray,
+             e: FloatArray) -> np.ndarray:
+    """:func:`~frontview.world._geometry.segments_cross` with its own edges per segment:
+    ``p, q`` (n, 1), edges (n, L, 2, 2); whether each segment properly crosses any."""
+    ax, ay, bx, by = e[..., 0, 0], e[..., 0, 1], e[..., 1, 0], e[..., 1, 1]
+    ex, ey = bx - ax, by - ay
+    dx, dy = qx - px, qy - py
+    # the orientations written as in segments_cross, so contacts round to exactly 0
+    o1 = (py - ay) * ex - (px - ax) * ey
+    o2 = (qy - ay) * ex - (qx - ax) * ey
+    o3 = (ay - py) * dx - (ax - px) * dy
+    o4 = (by - py) * dx - (bx - px) * dy
+    return ((o1 * o2 < 0.0) & (o3 * o4 < 0.0)).any(axis=-1)
 
 
 def line_of_sight(
