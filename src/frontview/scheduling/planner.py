@@ -21,7 +21,9 @@ groups, their goals, scores and uniqueness all follow the constrained search.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
+import sys
 from collections.abc import Callable
 from dataclasses import KW_ONLY, dataclass, field
 from typing import Any
@@ -483,11 +485,31 @@ class _PlacerOracle(Oracle):
             pos[rows], score[rows], unique[rows] = free.positions, free.scores, free.unique
             hope = free.scores >= self.threshold
             if hope.any():
-                batch = self.placer(groups[hope], self.spec, unique_rtol=self.unique_rtol)
+                extra = {}
+                if _takes_unconstrained(self.placer):  # the open-plane optima, once
+                    extra["unconstrained"] = _rows_of(free, hope)
+                batch = self.placer(groups[hope], self.spec, unique_rtol=self.unique_rtol,
+                                    **extra)
                 sub = rows[hope]
                 pos[sub], score[sub], unique[sub] = batch.positions, batch.scores, batch.unique
         self.n_placements += b
         return pos, score, unique
+
+
+def _takes_unconstrained(placer: Placer) -> bool:
+    """Whether ``placer`` is the region-aware search, which takes the open-plane optima."""
+    func = placer.func if isinstance(placer, functools.partial) else placer
+    # without importing the world modules (shapely) into open-plane planning
+    module = sys.modules.get("frontview.world.placement")
+    return module is not None and func is getattr(module, "optimal_positions_in", None)
+
+
+def _rows_of(batch: PlacementBatch, keep: BoolArray) -> PlacementBatch:
+    """The rows ``keep`` of a placement batch."""
+    return PlacementBatch(
+        positions=batch.positions[keep], scores=batch.scores[keep], unique=batch.unique[keep],
+        runner_up_scores=batch.runner_up_scores[keep], n_maxima=batch.n_maxima[keep],
+        n_iterations=batch.n_iterations, converged=batch.converged[keep])
 
 
 def _group_with_placer(planner: Planner, tgt: FloatArray) -> Grouping:

@@ -31,10 +31,11 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
+import shapely
 
 from .._validate import FloatArray, as_points
 from ..errors import InputShapeError, ParameterError
-from ..evaluation import ViewSpec, evaluate
+from ..evaluation import ViewSpec, _pair_kernel
 from ..placement import (
     UNIQUE_RTOL,
     Placement,
@@ -53,8 +54,9 @@ where it is provably the answer and searches the other groups; ``"search"`` sear
 
 TWO_PI = 2.0 * math.pi
 _MAX_CALLS = 40  # objective calls of one compass search or one slide
-#: The shortcut checks the band E >= (1 - this * unique_rtol) E* (twice the uniqueness band).
-_BAND_RTOL_FACTOR = 2.0
+#: The shortcut looks for second maxima in the band E >= (1 - this * unique_rtol) E*: four
+#: times the uniqueness band, for a maximum between samples scores up to that much more.
+_BAND_RTOL_FACTOR = 4.0
 #: Region.eroded mitres convex corners; shapely's mitre limit bounds their reach (clearances).
 _MITRE_LIMIT = 5.0
 #: Least open-plane score the shortcut trusts (at 4e-4 a lesser maximum was seen).
@@ -91,7 +93,8 @@ class _Objective:
 
     ``sight`` answers the line-of-sight queries (observer ``b * K + j`` is target
     ``j`` of group ``b``), built by ``sight(observers)``; by default
-    :class:`Viewsheds` of all of them.
+    :class:`Viewsheds` of all of them. The searches call it a few dozen times
+    on small arrays, so the per-target terms and the eroded space are kept.
     """
 
     def __init__(
@@ -103,22 +106,48 @@ class _Objective:
         # padding entries repeat a real target: same views and bearings; the product skips them
         self.filled = np.where(mask[..., None], tgt, tgt[np.arange(b), first][:, None])
         self.mask = mask[:, None, :]
+        self._all_real = bool(mask.all())
         self.world, self.spec, self.clearance = world, spec, clearance
+        self._free = world.eroded(clearance)
+        psi = self.filled[..., 2] + spec.facing_offset
+        # eq. (3)'s per-target terms as evaluate() computes them (half the facing direction)
+        self._terms = (self.filled[..., 0], self.filled[..., 1], 0.5 * np.cos(psi),
+                       0.5 * np.sin(psi))
         obs = self.filled[..., :2].reshape(-1, 2)
         self.sight = Viewsheds(world, obs) if sight is None else sight(obs)
         self.calls = 0
 
+    def _eq5(self, p: FloatArray, rows: np.ndarray | None) -> FloatArray:
+        """Eq. (5) of points ``p`` (B, S, 2) for their groups, or (n, 2) for groups ``rows``."""
+        if rows is None:
+            terms = [t[:, None, :] for t in self._terms]  # (B, 1, K)
+            cx, cy = p[..., 0, None], p[..., 1, None]  # (B, S, 1)
+            mask = self.mask
+        else:
+            terms = [t[rows] for t in self._terms]  # (n, K)
+            cx, cy = p[:, 0, None], p[:, 1, None]
+            mask = self.mask[rows, 0]
+        e = np.empty(np.broadcast_shapes(cx.shape, terms[0].shape))
+        _pair_kernel(cx, cy, *terms, spec=self.spec, out=e)
+        e = (e if self._all_real else np.where(mask, e, 1.0)).prod(axis=-1)
+        fov = self.spec.fov
+        if fov is not None and fov < TWO_PI:
+            bearings = np.sort(np.arctan2(terms[1] - cy, terms[0] - cx), axis=-1)
+            gaps = np.diff(bearings, axis=-1, append=bearings[..., :1] + TWO_PI)
+            e = np.where(TWO_PI - gaps.max(axis=-1) <= fov + 1e-12, e, 0.0)
+        return e
+
     def scores(self, p: FloatArray) -> FloatArray:
         """Eq. (5) of points (B, S, 2) for their groups, ignoring walls (the fov cut included)."""
-        return _eq5(p, self.filled[:, None], self.mask, self.spec)
+        return self._eq5(p, None)
 
     def scores_at(self, rows: np.ndarray, pts: FloatArray) -> FloatArray:
         """:meth:`scores` of points (n, 2), each for its group ``rows`` (n,)."""
-        return _eq5(pts, self.filled[rows], self.mask[rows, 0], self.spec)
+        return self._eq5(pts, rows)
 
     def feasible(self, rows: np.ndarray, pts: FloatArray) -> np.ndarray:
         """Whether points (n, 2) are free and see every target of their groups ``rows`` (n,)."""
-        ok = np.asarray(self.world.is_free(pts, clearance=self.clearance), dtype=bool)
+        ok = np.asarray(shapely.intersects_xy(self._free, pts[:, 0], pts[:, 1]), dtype=bool)
         k = self.filled.shape[1]
         # the kernel skips re-validating arrays this class built itself
         which = rows[ok][:, None] * k + np.arange(k)  # (n, K) observer of each pair
@@ -140,18 +169,6 @@ class _Objective:
             ok = self.feasible(rows, p[rows, cols])
             out[rows[ok], cols[ok]] = e[rows[ok], cols[ok]]
         return out
-
-
-def _eq5(p: FloatArray, filled: FloatArray, mask: np.ndarray, spec: ViewSpec) -> FloatArray:
-    """Eq. (5) of points (..., 2) for groups (..., K, 3) with real entries ``mask`` (..., K)."""
-    e = np.asarray(evaluate(p[..., None, :], filled, spec))
-    e = np.where(mask, e, 1.0).prod(axis=-1)
-    if spec.fov is not None and spec.fov < TWO_PI:
-        d = filled[..., :2] - p[..., None, :]
-        bearings = np.sort(np.arctan2(d[..., 1], d[..., 0]), axis=-1)
-        gaps = np.diff(bearings, axis=-1, append=bearings[..., :1] + TWO_PI)
-        e = np.where(TWO_PI - gaps.max(axis=-1) <= spec.fov + 1e-12, e, 0.0)
-    return e
 
 
 def _polar_candidates(anchor: FloatArray, spec: ViewSpec, h: float) -> tuple[FloatArray, int]:
@@ -411,6 +428,7 @@ def _shortcut(
     is free and in view as a whole). Every other group takes the full search.
     """
     b, k = mask.shape
+    ties = (1.0 - unique_rtol) * free["scores"]
     level = (1.0 - _BAND_RTOL_FACTOR * unique_rtol) * free["scores"]
     # walls within reach of a target, or of a point within reach, by a mitre's length
     radius = spec.reach + _MITRE_LIMIT * clearance + 1e-9 * world.diameter
@@ -422,15 +440,30 @@ def _shortcut(
     sure &= free["scores"] >= _SHORTCUT_MIN_SCORE
     assert isinstance(objective.sight, NearSight)
     clear = objective.sight.clear.reshape(-1, k).all(axis=1)  # padding repeats a real target
+    # the band of near ties first (most groups: all of it feasible), then, where the
+    # feasible set's edge cuts it, a wider band for maxima along that edge
     check = np.flatnonzero(sure & ~clear)
     if check.size:
-        sure[check] = _band_feasible(objective, check, level[check], h)
+        cut = _band_peaks(objective, check, ties[check], None, h)
+        check = check[cut]
+    if check.size:
+        sure[check] = ~_band_peaks(objective, check, level[check], free["positions"][check], h)
     return sure, here
 
 
-def _band_feasible(objective: _Objective, rows: np.ndarray, level: FloatArray,
-                   h: float) -> np.ndarray:
-    """Whether every sample of eq. (5) >= ``level`` near each group ``rows`` is feasible."""
+def _band_peaks(objective: _Objective, rows: np.ndarray, level: FloatArray,
+                best: FloatArray | None, h: float) -> np.ndarray:
+    """Whether the band ``E >= level`` of each group ``rows`` may hold a second maximum
+    (with ``best`` None: whether any of its samples is infeasible).
+
+    The band is sampled on a polar grid around the first target (spacing
+    ``_BAND_SPACING * h``, over the sector where its distance and facing terms
+    reach ``level``). A constrained maximum shows as a feasible sample no
+    lower than its feasible neighbours and lower than an infeasible one (a
+    sample lower than none is an unconstrained maximum, which the open-plane
+    uniqueness already rules out); one within ``h`` of ``best`` is the
+    optimum itself.
+    """
     spec = objective.spec
     anchor = objective.filled[rows, 0]  # the first real target (padding repeats it)
     width = spec.sigma * np.sqrt(-2.0 * np.log(level))
@@ -443,8 +476,9 @@ def _band_feasible(objective: _Objective, rows: np.ndarray, level: FloatArray,
     n_r = np.ceil((r1 - r0) / step).astype(np.int64) + 1
     n_a = np.ceil(2.0 * half * r1 / step).astype(np.int64) + 1
     count = n_r * n_a
+    base = np.cumsum(count) - count
     g = np.repeat(np.arange(rows.size), count)  # sample -> group (of rows)
-    j = np.arange(int(count.sum())) - np.repeat(np.cumsum(count) - count, count)
+    j = np.arange(int(count.sum())) - base[g]
     ir, ia = j // n_a[g], j % n_a[g]
     rad = r0[g] + (r1 - r0)[g] * ir / np.maximum(n_r[g] - 1, 1)
     psi = anchor[g, 2] + spec.facing_offset
@@ -452,12 +486,34 @@ def _band_feasible(objective: _Objective, rows: np.ndarray, level: FloatArray,
     pts = anchor[g, :2] + rad[:, None] * np.stack([np.cos(ang), np.sin(ang)], axis=-1)
     sub = rows[g]
     e = objective.scores_at(sub, pts)
-    inside = e >= level[g]
-    ok = np.ones(rows.size, dtype=bool)
-    if inside.any():
-        bad = ~objective.feasible(sub[inside], pts[inside])
-        ok[np.unique(g[inside][bad])] = False
-    return ok
+    test = e >= level[g]
+    if not test.any():
+        return np.zeros(rows.size, dtype=bool)
+    feasible = np.zeros(e.shape, dtype=bool)
+    feasible[test] = objective.feasible(sub[test], pts[test])
+    if best is None or feasible[test].all():
+        out = np.zeros(rows.size, dtype=bool)
+        out[np.unique(g[test & ~feasible])] = True
+        return out
+    # samples below the level are lower than every candidate: their feasibility is moot
+    cand = np.flatnonzero(feasible)
+    cand = cand[np.hypot(*(pts[cand] - best[g[cand]]).T) > h]
+    is_max = np.ones(cand.size, dtype=bool)
+    blocked = np.zeros(cand.size, dtype=bool)
+    gc, rc, ac = g[cand], ir[cand], ia[cand]
+    for dr in (-1, 0, 1):
+        for da in (-1, 0, 1):
+            if not (dr or da):
+                continue
+            r, a = rc + dr, ac + da
+            there = (r >= 0) & (r < n_r[gc]) & (a >= 0) & (a < n_a[gc])
+            nb = np.where(there, base[gc] + r * n_a[gc] + a, 0)
+            higher = there & (e[nb] > e[cand])
+            is_max &= ~(higher & feasible[nb])
+            blocked |= higher & test[nb] & ~feasible[nb]
+    peak = np.zeros(rows.size, dtype=bool)
+    peak[np.unique(gc[is_max & blocked])] = True
+    return peak
 
 
 def _search(
