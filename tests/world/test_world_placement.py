@@ -11,7 +11,14 @@ from _world_layouts import random_region
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
-from frontview import Placement, PlacementBatch, ViewSpec, evaluate_combined, optimal_position
+from frontview import (
+    Placement,
+    PlacementBatch,
+    ViewSpec,
+    evaluate_combined,
+    optimal_position,
+    optimal_positions,
+)
 from frontview.errors import InputShapeError
 from frontview.world.placement import optimal_position_in, optimal_positions_in
 from frontview.world.region import Region
@@ -196,3 +203,105 @@ def test_shape_validation():
         optimal_positions_in(SHADOW, np.zeros((1, 2, 3)), SPEC, mask=[True, False])
     with pytest.raises(InputShapeError, match=r"mask\[0\] selects no target"):
         optimal_positions_in(SHADOW, np.zeros((1, 2, 3)), SPEC, mask=[[False, False]])
+
+
+def _ascends_to(region, targets, spec, clearance, start, best, n=200):
+    """Whether the straight segment from ``start`` to ``best`` is feasible and eq. (5) never
+    falls along it: then ``start`` is no maximum of the feasible set (an unfinished climb)."""
+    line = np.linspace(start, best, n)
+    ok = np.asarray(region.is_free(line, clearance=clearance))
+    for t in targets:
+        ok &= shapely.covers(region.free_space.buffer(1e-9), shapely.linestrings(
+            np.stack([line, np.broadcast_to(t[:2], line.shape)], axis=1)))
+    e = np.asarray(evaluate_combined(line, targets, spec))
+    return bool(ok.all() and (np.diff(e) >= -1e-12).all())
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_shortcut_matches_the_full_search(seed):
+    # "auto" against "search" on random groups: never a worse score, always feasible, and
+    # where uniqueness differs the search's runner-up is an unfinished climb, not a maximum
+    region = random_region(seed)
+    rng = np.random.default_rng(seed)
+    spec = [SPEC, ViewSpec(1.0, 0.2), ViewSpec(2.0, 0.4, fov=math.pi / 2)][seed % 3]
+    clearance = [0.0, 0.1, 0.2][seed % 3]
+    shortcuts = 0
+    for k in (1, 2, 3):
+        centre = region.sample_free(6, seed=seed + 10 * k)
+        pts = centre[:, None] + rng.normal(0.0, 0.6 * spec.d_opt, (6, k, 2)) * (k > 1)
+        pts[:, 0] = centre
+        pts = pts[np.asarray(region.is_free(pts.reshape(-1, 2))).reshape(6, k).all(axis=1)]
+        groups = np.concatenate([pts, rng.uniform(-math.pi, math.pi, (len(pts), k, 1))], -1)
+        if not len(groups):
+            continue
+        auto = optimal_positions_in(region, groups, spec, clearance=clearance)
+        shortcuts += int(auto.extra["shortcut"].sum())
+        for b, targets in enumerate(groups):
+            full = optimal_position_in(region, targets, spec, clearance=clearance,
+                                       method="search")
+            assert auto.scores[b] >= full.score - 1e-6
+            if auto.extra["feasible"][b]:
+                assert region.is_free(auto.positions[b], clearance=clearance)
+                assert sees(region, auto.positions[b], targets)
+            if bool(auto.unique[b]) != full.unique:
+                assert auto.unique[b] and auto.extra["shortcut"][b]
+                ties = full.maxima[1:][full.maxima_scores[1:] >= 0.95 * full.score]
+                assert all(_ascends_to(region, targets, spec, clearance, q, full.position)
+                           for q in ties)
+    # (seed 2: 17 obstacles in 7.6 m x 7.8 m and 0.2 m clearance leave no optimum free)
+    assert shortcuts > 0 or seed == 2
+
+
+def test_shortcut_on_open_ground_is_the_open_plane_optimum():
+    rng = np.random.default_rng(4)
+    groups = np.concatenate([rng.uniform(-2, 2, (20, 2, 2)),
+                             rng.uniform(-math.pi, math.pi, (20, 2, 1))], axis=-1)
+    free = optimal_positions(groups, SPEC)
+    auto = optimal_positions_in(OPEN, groups, SPEC)
+    # every open-plane-unique optimum is taken as it is, bit for bit
+    assert np.array_equal(auto.extra["shortcut"], free.unique & (free.scores >= 0.01))
+    sure = auto.extra["shortcut"]
+    assert np.array_equal(auto.positions[sure], free.positions[sure])
+    assert np.array_equal(auto.scores[sure], free.scores[sure])
+    # handing the open-plane placements over gives the same answer
+    given_free = optimal_positions_in(OPEN, groups, SPEC, unconstrained=free)
+    assert np.array_equal(given_free.positions, auto.positions)
+    assert np.array_equal(given_free.unique, auto.unique)
+
+
+def test_a_shadow_across_the_band_leaves_a_second_maximum():
+    # a 0.1 m post 1 m from the target, 12 degrees off its facing direction: its shadow cuts
+    # the band of near ties around (0, 2); beyond it, on the shadow's far edge (about 15
+    # degrees off), E_facing = 0.5 (1 + cos 15 deg) ~ 0.98 > 0.95: two placements nearly tie
+    c = np.array([math.sin(math.radians(12)), math.cos(math.radians(12))])
+    post = Region(boundary=[[-5, -5], [5, -5], [5, 5], [-5, 5]],
+                  obstacles=[c + 0.05 * np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]])])
+    target = [[0.0, 0.0, math.pi / 2]]
+    for method in ("auto", "search"):
+        p = optimal_position_in(post, target, SPEC, method=method)
+        assert p.score == pytest.approx(1.0, abs=1e-9)
+        assert p.position == pytest.approx([0.0, 2.0], abs=1e-5)
+        assert p.unique is False, method
+    assert not optimal_positions_in(post, [target], SPEC).extra["shortcut"][0]
+
+
+def test_a_wall_clipping_the_band_leaves_the_optimum_unique():
+    # a box just beyond (0, 2) cuts the outer rim of the band but leaves it in one piece,
+    # with E rising towards (0, 2) everywhere in it: no second maximum, no search needed
+    wall = Region(boundary=[[-5, -5], [5, -5], [5, 5], [-5, 5]],
+                  obstacles=[[[-0.3, 2.08], [0.3, 2.08], [0.3, 2.3], [-0.3, 2.3]]])
+    target = [[0.0, 0.0, math.pi / 2]]
+    batch = optimal_positions_in(wall, [target], SPEC)
+    assert batch.extra["shortcut"].tolist() == [True]
+    assert batch.unique.tolist() == [True]
+    assert batch.positions[0] == pytest.approx([0.0, 2.0], abs=1e-12)
+    full = optimal_position_in(wall, target, SPEC, method="search")
+    assert full.unique and full.score == pytest.approx(1.0, abs=1e-9)
+
+
+def test_method_and_unconstrained_validation():
+    with pytest.raises(ValueError, match=r"method must be one of auto, search, got 'fast'"):
+        optimal_position_in(SHADOW, [0.0, 0.0, 0.0], SPEC, method="fast")
+    free = optimal_positions([[[0.0, 0.0, 0.0]]], SPEC)
+    with pytest.raises(ValueError, match=r"unconstrained must be a PlacementBatch of the 2 "):
+        optimal_positions_in(SHADOW, np.zeros((2, 1, 3)), SPEC, unconstrained=free)

@@ -103,3 +103,39 @@ def test_no_targets_with_a_placer():
     placer = functools.partial(optimal_positions_in, WALL, clearance=0.1)
     plan = Planner(SPEC, placer=placer).plan([[0.0, 3.0]], np.zeros((0, 3)))
     assert plan.groups == () and plan.released == (0,)
+
+
+@given(st.integers(0, 10_000))
+@settings(max_examples=10)
+def test_handing_the_open_plane_optima_to_the_placer_changes_nothing(seed):
+    # the planner passes its open-plane placements to the region search (computed once);
+    # the same search behind a plain wrapper gets none and computes them itself (the open
+    # plane's Newton steps run while any row of a batch moves: optima agree to ~1e-9)
+    rng = np.random.default_rng(seed)
+    region = Region(boundary=[[0, 0], [12, 0], [12, 10], [0, 10]],
+                    obstacles=[[[3, 3], [4, 3], [4, 7], [3, 7]], [[7, 6], [8, 6], [8, 9], [7, 9]]])
+    tg = np.column_stack([region.sample_free(8, seed=rng, clearance=0.2),
+                          rng.uniform(-np.pi, np.pi, 8)])
+    robots = rng.uniform(0, 10, (8, 2))
+    placer = functools.partial(optimal_positions_in, region, clearance=0.15)
+    calls = []
+
+    def wrapped(groups, spec, **kwargs):
+        calls.append(sorted(kwargs))
+        return placer(groups, spec, **kwargs)
+
+    a = Planner(SPEC, placer=placer).plan(robots, tg)
+    b = Planner(SPEC, placer=wrapped).plan(robots, tg)
+    assert a.groups == b.groups and np.array_equal(a.unique, b.unique)
+    assert a.goals == pytest.approx(b.goals, abs=1e-6)
+    assert a.scores == pytest.approx(b.scores, abs=1e-9)
+    assert all(kw == ["unique_rtol"] for kw in calls)
+
+
+def test_only_the_region_search_is_handed_the_open_plane_optima():
+    from frontview.scheduling.planner import _takes_unconstrained
+
+    assert _takes_unconstrained(functools.partial(optimal_positions_in, WALL, clearance=0.1))
+    assert _takes_unconstrained(optimal_positions_in)
+    assert not _takes_unconstrained(optimal_positions)
+    assert not _takes_unconstrained(lambda groups, spec, **kw: optimal_positions(groups, spec))

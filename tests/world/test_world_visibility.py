@@ -15,6 +15,7 @@ from frontview import ViewSpec, evaluate, evaluate_combined
 from frontview.world._geometry import segments_cross
 from frontview.world.region import Region
 from frontview.world.visibility import (
+    NearSight,
     Viewsheds,
     evaluate_combined_visible,
     evaluate_in_view,
@@ -68,6 +69,33 @@ def test_viewsheds_of_many_observers_agree_with_shapely(seed):
     for k, o in enumerate(observers):
         ref = brute_force(region, np.broadcast_to(o, points.shape), points)
         assert np.array_equal(seen[:, k], ref), k
+
+
+@settings(max_examples=25)
+@given(st.integers(0, 100_000), st.sampled_from([0.5, 2.0, 50.0]))
+def test_near_sight_agrees_with_shapely(seed, radius):
+    # near segments test the observer's near walls only, far ones (radius 0.5: most) all walls
+    region = random_region(seed)
+    observers = np.concatenate([region.sample_free(4, seed=seed), random_points(region, 2, seed)])
+    points = random_points(region, 400, seed + 7)
+    ns = NearSight(region, observers, radius=radius)
+    for k, o in enumerate(observers):
+        ref = brute_force(region, np.broadcast_to(o, points.shape), points)
+        # the far end's freeness is the caller's test: compare on free points
+        free = np.asarray(region.is_free(points))
+        assert np.array_equal(ns.visible(points, k)[free], ref[free]), k
+    assert ns.free.tolist() == np.asarray(region.is_free(observers)).tolist()
+
+
+def test_near_sight_clear_observers_see_their_whole_disc():
+    ns = NearSight(ROOM, [[1.0, 2.0], [6.5, 2.0], [1.5, 0.5]], radius=0.9)
+    # (1, 2) is 1 m from the west wall and 2 m from the pillar; (6.5, 2) 1.5 m from it
+    # and from the east wall; (1.5, 0.5) 0.5 m from the south wall
+    assert ns.clear.tolist() == [True, True, False]
+    ang = np.linspace(0, 2 * np.pi, 50)
+    disc = np.array([1.0, 2.0]) + 0.9 * np.stack([np.cos(ang), np.sin(ang)], axis=-1)
+    assert ns.visible(disc, 0).all() and ROOM.is_free(disc).all()
+    assert "max_near_edges=" in repr(ns) and len(ns) == 3
 
 
 def test_observer_on_a_wall_agrees_with_shapely():
@@ -181,6 +209,15 @@ def test_visibility_validation():
         vs.visible([[1.0, 1.0]], np.array([0.0]))
     with pytest.raises(ValueError, match=r"a must have shape \(\.\.\., 2\)"):
         line_of_sight([[0, 0, 0]], [1, 1], ROOM)
+    with pytest.raises(ValueError, match=r"observers must have shape \(K, 2\)"):
+        NearSight(ROOM, [1.0, 2.0], radius=1.0)
+    with pytest.raises(ValueError, match=r"radius must be a finite number > 0, got inf"):
+        NearSight(ROOM, [[1.0, 2.0]], radius=math.inf)
+    ns = NearSight(ROOM, [[1.0, 2.0]], radius=1.0)
+    with pytest.raises(IndexError, match=r"which must be in \[0, 1\), got 0\.\.1"):
+        ns.visible([[1.0, 1.0], [2.0, 2.0]], np.array([0, 1]))
+    with pytest.raises(TypeError, match="which must hold integer observer indices"):
+        ns.visible([[1.0, 1.0]], np.array([0.0]))
 
 
 def test_segments_from_an_edge_end_never_cross_that_edge():

@@ -78,6 +78,10 @@ class OccupancyMap:
         self.free = np.asarray(world.is_free(self.centres))
         self.counts = np.zeros((ny, nx))
         self.total = 0.0
+        # scipy.signal takes about a second to import: here, with the world, rather than
+        # inside the first planning step that asks for waiting spots
+        from scipy.signal import fftconvolve
+        self._convolve = fftconvolve
 
     def __repr__(self) -> str:
         ny, nx = self.counts.shape
@@ -129,8 +133,7 @@ class OccupancyMap:
         off = np.arange(-half, half + 1) * self.cell
         r = np.hypot(*np.meshgrid(off, off))
         kernel = np.exp(-0.5 * ((r - spec.d_opt) / spec.sigma) ** 2)
-        from scipy.signal import fftconvolve  # scipy.signal costs ~0.5 s to import
-        score = fftconvolve(share, kernel, mode="same")
+        score = self._convolve(share, kernel, mode="same")
         return np.where(self.free, np.clip(score, 0.0, None), 0.0)
 
     def waiting_spots(

@@ -1,16 +1,33 @@
 """Eq. (4) inside the region: the best camera position among free points that see every target.
 
 The unconstrained optimum of :func:`frontview.optimal_positions` is often
-behind an obstacle, inside one, or outside S. The feasible set of a group,
-free points (with an optional clearance for the robot's body) with a line of
-sight to every target of the group, is searched in three vectorised stages:
+behind an obstacle, inside one, or outside S, but more often it is not:
+
+0. Shortcut: where that optimum ``p*`` is feasible it is the best feasible
+   point, and it is the answer unless its uniqueness is in doubt. It is
+   unique in the region when it is unique in the open plane and no second,
+   constrained maximum stands in the band ``E >= (1 - unique_rtol) E*``:
+   either no wall comes within reach of the group's targets, or samples of
+   the band (a polar grid of spacing ``h`` around the first target) are all
+   feasible, or, where the feasible set's edge cuts the band, no feasible
+   sample of a wider band (``E >= (1 - 4 unique_rtol) E*``) is a maximum
+   among its feasible neighbours below an infeasible one. Line of sight for
+   these few points comes from :class:`~frontview.world.visibility.NearSight`
+   (the walls near each target only). The other groups take the search below;
+   when ``p*`` is feasible but its uniqueness unsettled, the search only looks
+   for the runner-up (its climbs stop at ``1e-4 h``, from grid starts above
+   that wider band).
+
+The feasible set of a group, free points (with an optional clearance for the
+robot's body) with a line of sight to every target of the group, is searched
+in three vectorised stages:
 
 1. Candidates: a polar grid of spacing ``h`` (default ``sigma / 2``) over the
    disc of radius ``spec.reach`` around the group's first target, plus the
    unconstrained optimum. Any point scoring above ``exp(-8)`` lies within
    ``d_opt + 4 sigma`` of every target, so the disc holds every maximum that
    matters. Feasibility comes from :class:`~frontview.world.visibility.Viewsheds`
-   of all targets of all groups (one build per call).
+   of all targets of the searched groups (one build per call).
 2. Starts: the feasible grid points that are local maxima of eq. (5) on the
    grid, best first, and the unconstrained optimum when it is feasible.
 3. Refinement: a compass search (eight directions, step halved on failure)
@@ -330,7 +347,7 @@ def _solve_in(
     tol = 1e-7 * spec.d_opt if xtol is None else float(xtol)
     b = tgt.shape[0]
     free = _unconstrained(tgt, mask, spec, unique_rtol, unconstrained)
-    opts = {"clearance": clearance, "unique_rtol": unique_rtol, "h": h, "tol": tol,
+    opts: dict[str, Any] = {"clearance": clearance, "unique_rtol": unique_rtol, "h": h, "tol": tol,
             "n_starts": n_starts}
     if method == "search":
         objective = _Objective(world, tgt, mask, spec, clearance)
@@ -543,6 +560,12 @@ def _search(
     grid_val = np.where(is_peak, np.take_along_axis(cval, top, axis=1), -1.0)
     starts = np.concatenate([free_pos[:, None], grid_starts], axis=1)
     sval = np.concatenate([objective(free_pos[:, None]), grid_val], axis=1)
+    if best_known is not None:
+        # as the band check assumes: a second maximum in the band of near ties shows on the
+        # grid above the check's wider level; lower starts are left out
+        low = sval < ((1.0 - _BAND_RTOL_FACTOR * unique_rtol) * best_known)[:, None]
+        low[:, 0] = False
+        sval = np.where(low, -1.0, sval)
     pts, val, nit, done = _compass_search(objective, starts, sval, h, tol)
     # a slide along an edge ends at the best point of a line; a second, short climb
     # makes it a local maximum in the plane (it may leave the edge again)

@@ -381,7 +381,7 @@ def _crosses(px: FloatArray, py: FloatArray, qx: FloatArray, qy: FloatArray,
     o2 = (qy - ay) * ex - (qx - ax) * ey
     o3 = (ay - py) * dx - (ax - px) * dy
     o4 = (by - py) * dx - (bx - px) * dy
-    return ((o1 * o2 < 0.0) & (o3 * o4 < 0.0)).any(axis=-1)
+    return np.asarray(((o1 * o2 < 0.0) & (o3 * o4 < 0.0)).any(axis=-1), dtype=bool)
 
 
 def line_of_sight(
