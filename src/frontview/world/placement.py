@@ -347,8 +347,8 @@ def _solve_in(
     tol = 1e-7 * spec.d_opt if xtol is None else float(xtol)
     b = tgt.shape[0]
     free = _unconstrained(tgt, mask, spec, unique_rtol, unconstrained)
-    opts: dict[str, Any] = {"clearance": clearance, "unique_rtol": unique_rtol, "h": h, "tol": tol,
-            "n_starts": n_starts}
+    opts: dict[str, Any] = {"clearance": clearance, "unique_rtol": unique_rtol, "h": h,
+                            "tol": tol, "n_starts": n_starts}
     if method == "search":
         objective = _Objective(world, tgt, mask, spec, clearance)
         out = _search(world, tgt, mask, spec, objective, free["positions"], **opts)
