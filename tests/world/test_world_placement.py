@@ -305,3 +305,22 @@ def test_method_and_unconstrained_validation():
     free = optimal_positions([[[0.0, 0.0, 0.0]]], SPEC)
     with pytest.raises(ValueError, match=r"unconstrained must be a PlacementBatch of the 2 "):
         optimal_positions_in(SHADOW, np.zeros((2, 1, 3)), SPEC, unconstrained=free)
+
+
+@pytest.mark.parametrize("spec", [ViewSpec(2.0, 0.4, max_range=1.5),
+                                  ViewSpec(2.0, 0.4, facing_offset=0.7)])
+def test_shortcut_with_a_short_range_or_a_facing_offset(spec):
+    # the band's sector follows max_range (the annulus ends there) and the facing offset
+    room = Region(boundary=[[-4, -4], [4, -4], [4, 4], [-4, 4]],
+                  obstacles=[[[1.5, 1.5], [2.5, 1.5], [2.5, 2.5], [1.5, 2.5]]])
+    targets = np.array([[[0.0, 0.0, 0.3]], [[-1.0, -1.0, 2.0]]])
+    auto = optimal_positions_in(room, targets, spec)
+    full = optimal_positions_in(room, targets, spec, method="search")
+    assert auto.extra["shortcut"].all()
+    assert auto.scores == pytest.approx(full.scores, abs=1e-9)
+    assert auto.positions == pytest.approx(full.positions, abs=1e-5)
+    # one maximum each (straight in front); the search's climbs stall on the max_range
+    # circle, where E jumps to 0, and may report a stalled point as a near tie there
+    assert auto.unique.tolist() == [True, True]
+    if spec.max_range is None:
+        assert full.unique.tolist() == [True, True]

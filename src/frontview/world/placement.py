@@ -4,8 +4,9 @@ The unconstrained optimum of :func:`frontview.optimal_positions` is often
 behind an obstacle, inside one, or outside S, but more often it is not:
 
 0. Shortcut: where that optimum ``p*`` is feasible it is the best feasible
-   point, and it is the answer unless its uniqueness is in doubt. It is
-   unique in the region when it is unique in the open plane and no second,
+   point, and it is the answer unless its uniqueness is in doubt. It is not
+   unique when a near tie of the open plane is feasible too; it is unique
+   when the open plane's near ties (if any) are not, and no second,
    constrained maximum stands in the band ``E >= (1 - unique_rtol) E*``:
    either no wall comes within reach of the group's targets, or samples of
    the band (a polar grid of spacing ``h`` around the first target) are all
@@ -58,6 +59,7 @@ from ..placement import (
     Placement,
     PlacementBatch,
     front_optima,
+    optimal_position,
     optimal_positions,
 )
 from .region import Region
@@ -354,13 +356,14 @@ def _solve_in(
         out = _search(world, tgt, mask, spec, objective, free["positions"], **opts)
         out["shortcut"] = np.zeros(b, dtype=bool)
         return out
-    sure, here = _shortcut(world, tgt, mask, spec, free, clearance=clearance,
-                           unique_rtol=unique_rtol, h=h)
+    sure, here, unique = _shortcut(world, tgt, mask, spec, free, clearance=clearance,
+                                   unique_rtol=unique_rtol, h=h)
     out = {
         "positions": free["positions"].copy(),
         "scores": free["scores"].copy(),
-        "unique": free["unique"].copy(),
-        "runner_up": free["runner_up"].copy(),
+        "unique": unique,
+        # where the region rules out the open plane's near tie, it is no runner-up
+        "runner_up": np.where(unique & ~free["unique"], 0.0, free["runner_up"]),
         "n_maxima": free["n_maxima"].copy(),
         "converged": np.ones(b, dtype=bool),
         "feasible": np.ones(b, dtype=bool),
@@ -429,20 +432,21 @@ def _band_floor(spec: ViewSpec) -> float:
 def _shortcut(
     world: Region, tgt: FloatArray, mask: np.ndarray, spec: ViewSpec, free: dict[str, Any], *,
     clearance: float, unique_rtol: float, h: float,
-) -> tuple[np.ndarray, np.ndarray]:
-    """Groups (B,) whose open-plane optimum is also the answer in the region, and those
-    where it is feasible (the answer, its uniqueness unsettled).
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Groups (B,) whose open-plane optimum is also the answer in the region, those where
+    it is feasible (the answer, its uniqueness perhaps unsettled), and the uniqueness.
 
-    That optimum ``p*`` (score ``E*``) is feasible, and unique in the open
-    plane; then no feasible point scores more, and the placement is unique
-    in the region too unless the feasible set's edge cuts the band ``E >= (1 -
-    rtol) E*`` around ``p*`` (a shadow or a wall across it leaves a second,
-    constrained maximum on its far side). The band, widened to ``E >= (1 - 2
-    rtol) E*``, lies in the annulus and wedge where the first target's
-    distance and facing terms reach that level (each factor of eq. 5 is at
-    most 1); it is checked on samples of that sector, ``h`` apart (as the search's grid),
-    unless no wall comes within reach of any target of the group (then it
-    is free and in view as a whole). Every other group takes the full search.
+    That optimum ``p*`` (score ``E*``) is feasible; then no feasible point
+    scores more. If a maximum of the open plane ties with it (``>= (1 - rtol)
+    E*``, farther than ``h``) and is feasible too, the placement is not
+    unique. Otherwise it is unique unless the feasible set's edge leaves a
+    second, constrained maximum in the band of near ties (a shadow or a wall
+    across it, with a maximum on its far side). Each factor of eq. (5) is at
+    most 1, so a band ``E >= level`` lies in the annulus and wedge where the
+    first target's distance and facing terms reach ``level``; it is sampled
+    there, ``_BAND_SPACING * h`` apart (the search's grid spacing), unless no
+    wall comes within reach of any target of the group (then it is free and
+    in view as a whole). Every other group takes the search.
     """
     b, k = mask.shape
     ties = (1.0 - unique_rtol) * free["scores"]
@@ -452,20 +456,29 @@ def _shortcut(
     objective = _Objective(world, tgt, mask, spec, clearance,
                            sight=lambda obs: NearSight(world, obs, radius=radius))
     here = objective.feasible(np.arange(b), free["positions"])
-    sure = here & free["unique"] & (level > _band_floor(spec))
+    unique = free["unique"].copy()
+    sure = here & (level > _band_floor(spec))
     # the open-plane seeds aim at maxima that matter; below this they may miss the best
     sure &= free["scores"] >= _SHORTCUT_MIN_SCORE
+    for i in np.flatnonzero(sure & ~unique):  # few: the open plane's near ties
+        one = optimal_position(tgt[i][mask[i]], spec, unique_rtol=unique_rtol)
+        alt = one.maxima[1:]
+        alt = alt[(one.maxima_scores[1:] >= ties[i])
+                  & (np.hypot(*(alt - free["positions"][i]).T) > h)]
+        if not (len(alt) and objective.feasible(np.full(len(alt), i), alt).any()):
+            unique[i] = True  # the ties are out of the region: settled below
+    tied = sure & ~unique
     assert isinstance(objective.sight, NearSight)
     clear = objective.sight.clear.reshape(-1, k).all(axis=1)  # padding repeats a real target
     # the band of near ties first (most groups: all of it feasible), then, where the
     # feasible set's edge cuts it, a wider band for maxima along that edge
-    check = np.flatnonzero(sure & ~clear)
+    check = np.flatnonzero(sure & ~tied & ~clear)
     if check.size:
         cut = _band_peaks(objective, check, ties[check], None, h)
         check = check[cut]
     if check.size:
         sure[check] = ~_band_peaks(objective, check, level[check], free["positions"][check], h)
-    return sure, here
+    return sure, here, unique
 
 
 def _band_peaks(objective: _Objective, rows: np.ndarray, level: FloatArray,
@@ -484,10 +497,10 @@ def _band_peaks(objective: _Objective, rows: np.ndarray, level: FloatArray,
     spec = objective.spec
     anchor = objective.filled[rows, 0]  # the first real target (padding repeats it)
     width = spec.sigma * np.sqrt(-2.0 * np.log(level))
-    r0 = np.maximum(spec.d_opt - width, 0.0)
     r1 = spec.d_opt + width
     if spec.max_range is not None:
         r1 = np.minimum(r1, spec.max_range)
+    r0 = np.clip(spec.d_opt - width, 0.0, r1)  # max_range may cut the annulus short
     half = np.arccos(np.clip(2.0 * level - 1.0, -1.0, 1.0))  # E_facing >= level
     step = _BAND_SPACING * h
     n_r = np.ceil((r1 - r0) / step).astype(np.int64) + 1
@@ -661,7 +674,8 @@ def optimal_positions_in(
         which groups have a feasible point (the others score 0),
         ``extra["unconstrained"]`` holds the unconstrained optima and
         ``extra["shortcut"]`` (B,) marks the groups answered by them (their
-        ``runner_up_scores`` are the open plane's).
+        ``runner_up_scores`` are the open plane's, or 0 where the region rules
+        out the open plane's near tie).
 
     Examples
     --------
@@ -752,8 +766,14 @@ def optimal_position_in(
     elif "points" in out:
         keep = out["first"][0]
         maxima, maxima_scores = out["points"][0][keep], out["point_scores"][0][keep]
-    else:  # the open-plane optimum
-        maxima, maxima_scores = out["positions"][:1], out["scores"][:1]
+    else:  # the shortcut: the open plane's maxima, those the region keeps
+        one = optimal_position(tgt, spec, unique_rtol=unique_rtol)
+        rest = one.maxima[1:]
+        objective = _Objective(world, tgt[None], np.ones((1, len(tgt)), dtype=bool), spec,
+                               clearance)
+        keep = objective.feasible(np.zeros(len(rest), dtype=np.intp), rest)
+        maxima = np.concatenate([out["positions"][:1], rest[keep]])
+        maxima_scores = np.concatenate([out["scores"][:1], one.maxima_scores[1:][keep]])
     feasible = bool(out["feasible"][0])
     return Placement(
         position=out["positions"][0],
