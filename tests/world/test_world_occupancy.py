@@ -69,3 +69,14 @@ def test_occupancy_validation():
         occ.waiting_spots(-1, min_spacing=1.0)
     with pytest.raises(PlanningError, match="min_spacing must be > 0"):
         occ.waiting_spots(1, min_spacing=0.0)
+
+
+def test_the_map_brings_its_convolution_along():
+    # scipy.signal takes about a second to import: the map loads it when it is built (with
+    # the world), not at the first waiting-spot query, which runs inside a planning step
+    import scipy.signal
+
+    occ = OccupancyMap(ROOM, cell=0.5)
+    assert occ._convolve is scipy.signal.fftconvolve
+    occ.add([[2.0, 2.0]])
+    assert occ.readiness(ViewSpec(1.0, 0.2)).max() > 0.0
