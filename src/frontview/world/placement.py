@@ -8,16 +8,16 @@ behind an obstacle, inside one, or outside S, but more often it is not:
    unique when a near tie of the open plane is feasible too; it is unique
    when the open plane's near ties (if any) are not, and no second,
    constrained maximum stands in the band ``E >= (1 - unique_rtol) E*``:
-   either no wall comes within reach of the group's targets, or samples of
-   the band (a polar grid of spacing ``h`` around the first target) are all
-   feasible, or, where the feasible set's edge cuts the band, no feasible
-   sample of a wider band (``E >= (1 - 4 unique_rtol) E*``) is a maximum
-   among its feasible neighbours below an infeasible one. Line of sight for
-   these few points comes from :class:`~frontview.world.visibility.NearSight`
-   (the walls near each target only). The other groups take the search below;
-   when ``p*`` is feasible but its uniqueness unsettled, the search only looks
-   for the runner-up (its climbs stop at ``1e-4 h``, from grid starts above
-   that wider band).
+   either no wall comes near enough the group's targets to touch the band or
+   its lines of sight, or samples of the band (a polar grid of spacing ``h``
+   around the first target) are all feasible, or, where the feasible set's
+   edge cuts the band, no feasible sample of a wider band (``E >= (1 - 4
+   unique_rtol) E*``) is a maximum among its feasible neighbours below an
+   infeasible one. Line of sight for these few points comes from
+   :class:`~frontview.world.visibility.NearSight` (the walls near each target
+   only). The other groups take the search below; when ``p*`` is feasible
+   but its uniqueness unsettled, the search only looks for the runner-up (its
+   climbs stop at ``1e-4 h``, from grid starts above that wider band).
 
 The feasible set of a group, free points (with an optional clearance for the
 robot's body) with a line of sight to every target of the group, is searched
@@ -167,6 +167,8 @@ class _Objective:
     def feasible(self, rows: np.ndarray, pts: FloatArray) -> np.ndarray:
         """Whether points (n, 2) are free and see every target of their groups ``rows`` (n,)."""
         ok = np.asarray(shapely.intersects_xy(self._free, pts[:, 0], pts[:, 1]), dtype=bool)
+        if not ok.any():
+            return ok
         k = self.filled.shape[1]
         # the kernel skips re-validating arrays this class built itself
         which = rows[ok][:, None] * k + np.arange(k)  # (n, K) observer of each pair
@@ -445,8 +447,8 @@ def _shortcut(
     most 1, so a band ``E >= level`` lies in the annulus and wedge where the
     first target's distance and facing terms reach ``level``; it is sampled
     there, ``_BAND_SPACING * h`` apart (the search's grid spacing), unless no
-    wall comes within reach of any target of the group (then it is free and
-    in view as a whole). Every other group takes the search.
+    wall comes that near any target of the group (then it is free and in view
+    as a whole). Every other group takes the search.
     """
     b, k = mask.shape
     ties = (1.0 - unique_rtol) * free["scores"]
@@ -469,7 +471,13 @@ def _shortcut(
             unique[i] = True  # the ties are out of the region: settled below
     tied = sure & ~unique
     assert isinstance(objective.sight, NearSight)
-    clear = objective.sight.clear.reshape(-1, k).all(axis=1)  # padding repeats a real target
+    # every point of the band of ties is within this of every target (each factor of eq. 5
+    # reaches the level there); no wall that near, by a mitre's length: free and in view
+    near = spec.d_opt + spec.sigma * np.sqrt(-2.0 * np.log(np.clip(ties, 1e-300, 1.0)))
+    if spec.max_range is not None:
+        near = np.minimum(near, spec.max_range)
+    gap = objective.sight.wall_distance.reshape(-1, k).min(axis=1)  # padding repeats a target
+    clear = gap > near + _MITRE_LIMIT * clearance + 1e-9 * world.diameter
     # the band of near ties first (most groups: all of it feasible), then, where the
     # feasible set's edge cuts it, a wider band for maxima along that edge
     check = np.flatnonzero(sure & ~tied & ~clear)

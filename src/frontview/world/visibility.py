@@ -285,6 +285,8 @@ class NearSight:
     clear : ndarray of bool, shape (K,)
         True where no edge is within ``radius``: the disc of that radius
         around the observer lies in the free space.
+    wall_distance : ndarray, shape (K,)
+        Distance from each observer to the nearest edge.
 
     Examples
     --------
@@ -314,7 +316,9 @@ class NearSight:
         n_e = len(edges)
         # one zero-length edge at the end pads the lists: its orientations are all 0
         self._edges = np.concatenate([edges, np.zeros((1, 2, 2))])
-        near = closest_points_on_segments(obs, edges)[2] <= self.radius  # (K, E)
+        dist = closest_points_on_segments(obs, edges)[2]  # (K, E)
+        self.wall_distance = dist.min(axis=1, initial=np.inf)
+        near = dist <= self.radius
         counts = near.sum(axis=1)
         width = max(1, int(counts.max(initial=0)))
         order = np.argsort(~near, axis=1, kind="stable")[:, :width]  # near edges first
