@@ -3,8 +3,13 @@
 The golden files were written by the closed ``Simulator.run`` of the previous
 release (``frontview.scenario.simulate(load_scenario(name), seed=0)``, every
 built-in). The paper scenarios run unicycles as before and must match bit for
-bit; the world scenarios ran holonomic discs then, so they match bit for bit
-with ``body: disc`` (their default is now the unicycle).
+bit. The world scenarios ran holonomic discs then, so they run with ``body:
+disc`` (their default is now the unicycle) and match to rounding: since issue
+19 the region placement returns the open-plane optimum itself where it is
+feasible, where the search used to climb to within ~1e-8 m of it, which moves
+robots by at most 2.6e-6 m over a whole run. Integer samples (observers,
+coverage) still match exactly; the single-camera reference goal is compared by
+its score, since a mirror tie may now pick the other of two equal placements.
 """
 
 from __future__ import annotations
@@ -42,6 +47,22 @@ def test_every_builtin_has_a_golden_trace():
     assert sorted(p.stem for p in GOLDEN.glob("*.npz")) == builtin_names()
 
 
+def _assert_close(new: Trace, old: Trace) -> None:
+    a, b = new.arrays(), old.arrays()
+    assert a.keys() == b.keys()
+    for name in b:
+        assert a[name].shape == b[name].shape, name
+        assert a[name].dtype == b[name].dtype, name
+        if name == "single_camera_goal":
+            continue  # ties: see the module docstring (its score is compared)
+        if a[name].dtype.kind == "f":
+            np.testing.assert_allclose(a[name], b[name], rtol=0, atol=1e-5, err_msg=name)
+        else:
+            assert np.array_equal(a[name], b[name]), name
+    assert new.spec == old.spec
+    assert new.threshold == old.threshold
+
+
 @pytest.mark.parametrize("name", builtin_names())
 def test_step_api_reproduces_the_saved_trace(name):
     scenario = load_scenario(name)
@@ -54,7 +75,8 @@ def test_step_api_reproduces_the_saved_trace(name):
         sim.step()
         steps += 1
     assert steps == round(scenario.sim.duration / scenario.sim.plan_dt)
-    _assert_same(with_reference(sim.trace()), Trace.load(GOLDEN / f"{name}.npz"))
+    check = _assert_same if scenario.world is None else _assert_close
+    check(with_reference(sim.trace()), Trace.load(GOLDEN / f"{name}.npz"))
 
 
 @pytest.mark.parametrize("name", ["paper-fig4", "paper-fig6"])
