@@ -32,7 +32,9 @@ def test_pdf_and_svg_are_reproducible(tmp_path):
     for fmt in ("pdf", "svg"):
         a = save_figure(fig, tmp_path / f"a.{fmt}").read_bytes()
         b = save_figure(fig, tmp_path / f"b.{fmt}").read_bytes()
-        assert a == b  # no creation date inside
+        assert a == b
+        # no creation date inside (two saves within one second would hide it)
+        assert b"CreationDate" not in a and b"<dc:date>" not in a
 
 
 def test_unknown_format_is_refused():

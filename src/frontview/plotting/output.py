@@ -79,8 +79,10 @@ def save_figure(
     options: dict[str, Any] = {"dpi": dpi, "format": kind}
     if tight:
         options["bbox_inches"] = "tight"
-    if kind in ("pdf", "svg"):
+    if kind == "pdf":
         # a reproducible file: no creation date, so the same figure gives the same bytes
+        options["metadata"] = {"Creator": "frontview", "CreationDate": None}
+    elif kind == "svg":
         options["metadata"] = {"Creator": "frontview", "Date": None}
     import matplotlib
 
