@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from frontview.controllers import PointController, TrackingController
+from frontview.controllers import PointController, PursuitController, TrackingController
 from frontview.dynamics import UnicycleLimits, initial_state, unicycle_step
 
 LIM = UnicycleLimits()
@@ -147,8 +147,79 @@ def test_no_reverse_means_no_negative_speed(x, y, h, gx, gy, ux, uy):
         (PointController, {"k_alpha": 0.0}, ValueError, r"PointController.k_alpha must be > 0"),
         (PointController, {"arrive_radius": -1.0}, ValueError, r"arrive_radius must be > 0"),
         (PointController, {"reverse": 1}, TypeError, r"PointController.reverse must be a bool"),
+        (PursuitController, {"k_p": 0.0}, ValueError, r"PursuitController.k_p must be > 0"),
+        (PursuitController, {"k_alpha": -1.0}, ValueError, r"PursuitController.k_alpha must be"),
+        (PursuitController, {"w_min": 0.0}, ValueError, r"PursuitController.w_min must be > 0"),
+        (PursuitController, {"feedforward": 1.5}, ValueError, r"feedforward must be in \[0, 1\]"),
+        (PursuitController, {"feedforward": -0.5}, ValueError, r"feedforward must be >= 0"),
+        (PursuitController, {"reverse": "no"}, TypeError, r"PursuitController.reverse must be"),
     ],
 )
 def test_controller_validation(cls, kwargs, error, match):
     with pytest.raises(error, match=match):
         cls(**kwargs)
+
+
+def test_pursuit_command_by_hand():
+    ctrl = PursuitController(k_p=2.0, k_alpha=6.0)
+    lim = UnicycleLimits()
+    # heading +x; goal 0.05 m ahead moving +y at 0.1: w = (0.1, 0.1), |w| = 0.141 < 0.25,
+    # v = w . (1, 0) = 0.1, alpha = 45 deg, omega = 6 * pi / 4
+    out = ctrl.command(initial_state([[0.0, 0.0, 0.0]]), np.array([[0.05, 0.0]]),
+                       np.array([[0.0, 0.1]]), lim)
+    assert out[0] == pytest.approx([0.1, 6.0 * math.pi / 4])
+    # goal 0.1 m behind, still: back up along the axis (alpha = pi folds to 0), no turn
+    back = ctrl.command(initial_state([[0.0, 0.0, 0.0]]), np.array([[-0.1, 0.0]]),
+                        np.zeros((1, 2)), lim)
+    assert back[0] == pytest.approx([-0.2, 0.0])
+    # without reverse: no speed, turn round (alpha = pi)
+    fwd = PursuitController(reverse=False).command(
+        initial_state([[0.0, 0.0, 0.0]]), np.array([[-0.1, 0.0]]), np.zeros((1, 2)), lim)
+    assert fwd[0] == pytest.approx([0.0, 6.0 * math.pi])
+    # far goal: w saturates at the top speed; a small w (< w_min) fades the turn
+    far = ctrl.command(initial_state([[0.0, 0.0, 0.0]]), np.array([[3.0, 4.0]]),
+                       np.zeros((1, 2)), lim)
+    assert far[0, 0] == pytest.approx(0.25 * 0.6)
+    near = ctrl.command(initial_state([[0.0, 0.0, 0.0]]), np.array([[0.0, 0.002]]),
+                        np.zeros((1, 2)), lim)
+    assert near[0] == pytest.approx([0.0, 6.0 * (math.pi / 2) * 0.4])
+
+
+def test_pursuit_follows_a_moving_goal_without_lag():
+    lag, lateral = _track(PursuitController(), 0.1)
+    assert abs(lag) < 1e-3 and abs(lateral) < 1e-3
+
+
+def test_pursuit_catches_a_sideways_jump_faster_than_kanayama():
+    # a goal moving along +x at 0.05 m/s jumps 0.15 m sideways (what a turning target does to
+    # its frontal goal); time until the robot is within 2 cm of it again
+    def catch(ctrl, dt=0.02):
+        lim = UnicycleLimits()
+        state = initial_state([[0.0, 0.0, 0.0]])
+        vel = np.array([[0.05, 0.0]])
+        for i in range(1, 1000):
+            goal = np.array([[0.05 * i * dt, 0.15]])
+            state = unicycle_step(state, ctrl.command(state, goal, vel, lim), lim, dt).state
+            if np.hypot(*(state[0, :2] - goal[0])) < 0.02:
+                return i * dt
+        return math.inf
+
+    fast, slow = catch(PursuitController()), catch(TrackingController())
+    assert fast < 2.0 and fast < 0.5 * slow
+
+
+@given(
+    x=st.floats(-1, 1), y=st.floats(-1, 1), h=st.floats(-3, 3), gx=st.floats(-1, 1),
+    gy=st.floats(-1, 1), ux=st.floats(-0.2, 0.2), uy=st.floats(-0.2, 0.2),
+    reverse=st.booleans(),
+)
+def test_pursuit_never_drives_against_its_desired_velocity(x, y, h, gx, gy, ux, uy, reverse):
+    ctrl = PursuitController(reverse=reverse)
+    out = ctrl.command(initial_state([[x, y, h]]), np.array([[gx, gy]]), np.array([[ux, uy]]),
+                       LIM)
+    w = np.array([ux + 2.0 * (gx - x), uy + 2.0 * (gy - y)])
+    along = w @ [math.cos(h), math.sin(h)]
+    assert np.all(np.isfinite(out))
+    assert out[0, 0] * along >= -1e-12 and abs(out[0, 0]) <= LIM.max_speed + 1e-12
+    if not reverse:
+        assert out[0, 0] >= 0.0

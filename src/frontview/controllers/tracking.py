@@ -154,3 +154,101 @@ class TrackingController(Controller):
         if not self.reverse:
             v = np.maximum(v, 0.0)
         return np.stack([v, w], axis=1)
+
+
+@register_controller
+@dataclass(frozen=True, kw_only=True)
+class PursuitController(Controller):
+    """Velocity-vector pursuit: drive along the goal's velocity plus a pull toward it.
+
+    The desired velocity is ``w = feedforward * u + k_p (g - p)`` (goal ``g``
+    moving at ``u``, robot at ``p``), scaled down to the top speed. The robot
+    turns its axis onto the line of ``w`` (either way when it may reverse, so
+    it never turns more than 90 degrees) and drives at the projection of
+    ``w`` on its heading, ``v = w . (cos theta, sin theta)``:
+
+        ``v = |w| cos(alpha)``,  ``omega = k_alpha * alpha_line * min(1, |w| / w_min)``
+
+    with ``alpha`` the angle from the heading to ``w`` and ``alpha_line`` the
+    same angle folded into (-pi/2, pi/2] (or ``alpha`` itself without
+    reverse). Kanayama's law (:class:`TrackingController`) corrects a lateral
+    error only as fast as the goal moves (its steering scales with ``v_r``),
+    so a goal that jumps sideways, as a frontal goal does when its target
+    turns, is caught slowly; here any error is closed at up to top speed.
+    Once aligned (``alpha = 0``), the position error obeys
+    ``de/dt = -k_p e`` up to saturation; while turning the projected speed
+    still never drives away from ``w`` (``v w . heading >= 0``). The factor
+    ``min(1, |w| / w_min)`` stops turning on the spot when nothing is asked.
+
+    Parameters
+    ----------
+    k_p : float
+        Pull toward the goal, 1/s; default 2.
+    k_alpha : float
+        Turn gain, 1/s; default 6.
+    feedforward : float
+        Share of the goal's velocity fed forward, in [0, 1]; default 1.
+    w_min : float
+        Desired speed below which turning fades out, m/s; default 0.01.
+    reverse : bool
+        Whether the robot may back up; default True.
+
+    Examples
+    --------
+    A goal 0.1 m to the left of a robot facing +x, still: no forward speed,
+    a left turn (the axis turns onto the line to the goal):
+
+    >>> from frontview.dynamics import UnicycleLimits, initial_state
+    >>> ctrl = PursuitController()
+    >>> ctrl.command(initial_state([[0, 0, 0]]), np.array([[0.0, 0.1]]),
+    ...              np.zeros((1, 2)), UnicycleLimits()).round(6)
+    array([[0.      , 9.424778]])
+    >>> PursuitController(k_p=0.0)
+    Traceback (most recent call last):
+    ...
+    frontview.errors.ParameterError: PursuitController.k_p must be > 0, got 0.0
+    """
+
+    name: ClassVar[str] = "pursuit"
+
+    k_p: float = 2.0
+    k_alpha: float = 6.0
+    feedforward: float = 1.0
+    w_min: float = 0.01
+    reverse: bool = True
+
+    def __post_init__(self) -> None:
+        for name in ("k_p", "k_alpha", "w_min"):
+            positive("PursuitController", name, getattr(self, name))
+        non_negative("PursuitController", "feedforward", self.feedforward)
+        if self.feedforward > 1:
+            raise ParameterError(
+                f"PursuitController.feedforward must be in [0, 1], got {self.feedforward!r}"
+            )
+        if not isinstance(self.reverse, bool):
+            raise ParameterTypeError(
+                f"PursuitController.reverse must be a bool, got {self.reverse!r}"
+            )
+
+    def _law(
+        self, state: FloatArray, goals: FloatArray, goal_velocities: FloatArray,
+        limits: UnicycleLimits,
+    ) -> FloatArray:
+        """The command of robots that all have a goal."""
+        wx = self.feedforward * goal_velocities[:, 0] + self.k_p * (goals[:, 0] - state[:, 0])
+        wy = self.feedforward * goal_velocities[:, 1] + self.k_p * (goals[:, 1] - state[:, 1])
+        w = np.hypot(wx, wy)
+        scale = np.asarray(limits.max_speed, dtype=np.float64) / np.maximum(
+            w, np.asarray(limits.max_speed, dtype=np.float64))
+        wx, wy, w = wx * scale, wy * scale, w * scale
+        heading = state[:, HEADING]
+        c, s = np.cos(heading), np.sin(heading)
+        v = wx * c + wy * s
+        alpha = np.arctan2(wy * c - wx * s, v)  # from the heading to w, in (-pi, pi]
+        if self.reverse:
+            alpha = np.where(alpha > 0.5 * math.pi, alpha - math.pi,
+                             np.where(alpha <= -0.5 * math.pi, alpha + math.pi, alpha))
+        else:
+            v = np.maximum(v, 0.0)
+        omega = self.k_alpha * alpha * np.minimum(w / self.w_min, 1.0)
+        return np.stack([v, omega], axis=1)
