@@ -9,7 +9,13 @@ import pytest
 
 from frontview import ViewSpec, evaluate
 from frontview.metrics import compute_metrics
-from frontview.metrics.bound import churn, efficiency, reference_bound
+from frontview.metrics.bound import (
+    HANDOFF_CAUSES,
+    churn,
+    efficiency,
+    handoff_causes,
+    reference_bound,
+)
 from frontview.sim.trace import _example_trace
 
 SPEC = ViewSpec(2.0, 0.4)
@@ -77,3 +83,45 @@ def test_bound_of_a_trace_without_planning_steps_is_none():
     trace = _trace([[[0.0, 0.0, 0.0]]], [[0]], plan_times=[])
     assert reference_bound(trace) is None
     assert compute_metrics(trace).efficiency is None
+
+
+def _causes(observer, available=None):
+    observer = np.asarray(observer, dtype=np.int64)
+    n, k = observer.shape
+    tr = _trace(np.zeros((n, k, 3)), observer)
+    robots = max(2, int(observer.max()) + 1)
+    avail = np.ones((n, robots), bool) if available is None else np.asarray(available, bool)
+    return handoff_causes(dataclasses.replace(
+        tr, robots=np.zeros((n, robots, 4)), goals=np.zeros((n, robots, 2)),
+        camera_eval=np.ones((n, robots)), energy=np.zeros((n, robots)),
+        distance=np.zeros((n, robots)), available=avail, robots_estimated=np.zeros((n, robots, 3))))
+
+
+def test_handoff_causes_by_hand():
+    none = dict.fromkeys(HANDOFF_CAUSES, 0)
+    # 0 and 1 share robot 0; target 1 leaves for robot 1 (split); then 0 joins robot 1
+    assert _causes([[0, 0], [0, 1], [1, 1]]) == {**none, "split": 1, "joined": 1}
+    # the pair {0, 1} changes robot as a whole: two handoffs, the group moved
+    assert _causes([[0, 0], [2, 2]]) == {**none, "group moved": 2}
+    # robot 0 runs empty and its target goes to robot 1
+    assert _causes([[0], [1]], available=[[True, True], [False, True]]) == {**none, "depleted": 1}
+    # {0, 1} on robot 0 and {2} on robot 1 become {0} on 1 and {1, 2} on 0: both regrouped...
+    got = _causes([[0, 0, 1], [1, 0, 0]])
+    # ... target 0: robot 1 kept nothing of its old group (2 left), robot 0 kept target 1: split;
+    # target 2: robot 0 already had target 1 and keeps it: joined
+    assert got == {**none, "split": 1, "joined": 1}
+    # absent targets and unobserved samples are not handoffs
+    assert sum(_causes([[0, -1], [-1, 1], [1, 1]]).values()) == 0
+
+
+def test_handoff_causes_add_up_to_churns_handoffs():
+    rng = np.random.default_rng(3)
+    obs = rng.integers(-1, 4, size=(30, 6))
+    tr = _trace(np.zeros((30, 6, 3)), obs)
+    tr = dataclasses.replace(tr, robots=np.zeros((30, 4, 4)), goals=np.zeros((30, 4, 2)),
+                             camera_eval=np.ones((30, 4)), energy=np.zeros((30, 4)),
+                             distance=np.zeros((30, 4)), available=np.ones((30, 4), bool),
+                             robots_estimated=np.zeros((30, 4, 3)))
+    c = churn(tr)
+    assert sum(handoff_causes(tr).values()) == round(c.handoffs_per_target_minute
+                                                     * c.target_minutes)

@@ -18,6 +18,8 @@ sends (held, predicted or none).
 observer changes from one robot to another between consecutive samples) and
 camera-count changes (the sum of ``|Δ cameras used|`` between consecutive
 planning samples), both per target per minute of presence.
+:func:`handoff_causes` sorts the handoffs by what happened to the target's
+group (:data:`HANDOFF_CAUSES`), from the trace alone.
 """
 
 from __future__ import annotations
@@ -32,7 +34,7 @@ from ..sim.trace import Trace
 from ..world.placement import optimal_positions_in
 from ..world.visibility import evaluate_visible
 
-__all__ = ["Churn", "churn", "efficiency", "reference_bound"]
+__all__ = ["HANDOFF_CAUSES", "Churn", "churn", "efficiency", "handoff_causes", "reference_bound"]
 
 _CHUNK = 512  # groups per placement call
 
@@ -161,3 +163,60 @@ def churn(trace: Trace) -> Churn:
     if minutes <= 0:
         return Churn(0.0, 0.0, 0.0)
     return Churn(handoffs / minutes, changes / minutes, minutes)
+
+
+HANDOFF_CAUSES = ("depleted", "group moved", "joined", "split", "regrouped")
+"""Why a target's observer changed from robot ``a`` to ``b`` between two samples, the first
+that applies:
+
+``depleted``
+    ``a`` is no longer available (its battery ran out).
+``group moved``
+    ``b`` now observes exactly the targets ``a`` observed: the group kept its
+    members and changed robot (step 3 reassigned it).
+``joined``
+    ``b`` already observed other targets and keeps them: the target joined an
+    existing camera (a merge).
+``split``
+    ``a`` keeps some of the target's former group-mates: the target left a
+    group that stays (a break, or a move to a better partition).
+``regrouped``
+    anything else (both groups changed membership).
+"""
+
+
+def handoff_causes(trace: Trace) -> dict[str, int]:
+    """The handoffs of :func:`churn` counted by cause (:data:`HANDOFF_CAUSES`).
+
+    Examples
+    --------
+    >>> from frontview.sim.trace import _example_trace
+    >>> handoff_causes(_example_trace())
+    {'depleted': 0, 'group moved': 0, 'joined': 0, 'split': 0, 'regrouped': 0}
+    """
+    out = dict.fromkeys(HANDOFF_CAUSES, 0)
+    present, obs = trace.present, np.asarray(trace.observer, dtype=np.int64)
+    if len(trace) < 2:
+        return out
+    o = np.where(present, obs, -1)
+    both = present[:-1] & present[1:]
+    move = both & (o[:-1] >= 0) & (o[1:] >= 0) & (o[:-1] != o[1:])
+    for i, k in zip(*np.nonzero(move), strict=True):
+        before, after = o[i], o[i + 1]
+        a, b = int(before[k]), int(after[k])
+        was_a = set(np.flatnonzero(before == a).tolist())
+        now_b = set(np.flatnonzero(after == b).tolist())
+        had_b = set(np.flatnonzero(before == b).tolist())
+        still_a = set(np.flatnonzero(after == a).tolist())
+        if not trace.available[i + 1, a]:
+            cause = "depleted"
+        elif now_b == was_a:
+            cause = "group moved"
+        elif had_b & now_b:
+            cause = "joined"
+        elif still_a & was_a:
+            cause = "split"
+        else:
+            cause = "regrouped"
+        out[cause] += 1
+    return out
