@@ -48,9 +48,23 @@ sleep : bool
     Released robots turn their camera off (the battery's ``sleep_power``);
     default False.
 
-The endurance setting measured in the benchmark suite (``frontview compare
---suite v1``) is ``hysteresis_distance=0.3, group_hysteresis=0.2,
-group_patience=10, reserve=0.25, sleep=true``.
+Presets
+-------
+:data:`PRESETS` names option sets measured on the benchmark suite
+(``frontview compare --suite v1``) as policy specs for ``--policies``:
+
+* ``stable``: assignment and grouping hysteresis; about a third of the
+  paper's handoffs on ``open-crowded`` for 7% more cameras.
+* ``calm``: as ``stable``, but held groups never merge (``threshold +
+  group_hysteresis`` is 1) and a fresh partition must win for 500 s: under
+  one handoff per target per minute on the crowded members and a higher mean
+  evaluation, for about 45% more cameras than the paper's (``open-crowded``:
+  96 against 67). Shared cameras are what churn: on random-walk targets a
+  group formed at a score of 0.9 breaks after 6 s on average, and each
+  shared camera costs a handoff when it forms and one when it breaks.
+* ``endurance``: ``stable`` with a fine battery reserve (tiers of 10%, half
+  a metre each) and sleeping released robots: the first battery runs out
+  later than with closest-robot assignment, for a little mean evaluation.
 """
 
 from __future__ import annotations
@@ -67,7 +81,16 @@ from ..scheduling.memory import PREDICT_MODES
 from .context import PolicyContext
 from .registry import register_policy
 
-__all__ = ["PaperOptions", "PaperPolicy"]
+__all__ = ["PRESETS", "PaperOptions", "PaperPolicy"]
+
+
+PRESETS: dict[str, str] = {
+    "stable": "paper:hysteresis_distance=0.3:group_hysteresis=0.2:group_patience=10",
+    "calm": "paper:hysteresis_distance=0.3:group_hysteresis=0.5:group_patience=1000",
+    "endurance": ("paper:hysteresis_distance=0.3:group_hysteresis=0.2:group_patience=10:"
+                  "reserve=0.1:reserve_distance=0.5:sleep=true"),
+}
+"""Named option sets of ``"paper"`` as policy specs (see the module docstring)."""
 
 
 @dataclass(frozen=True, kw_only=True)
