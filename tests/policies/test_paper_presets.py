@@ -1,13 +1,16 @@
-"""The named option sets of the paper policy (frontview.policies.paper.PRESETS)."""
+"""The paper policy's presets (PRESETS) and its facing slack (slack_goals)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
-from frontview import ViewSpec
+from frontview import ViewSpec, evaluate
+from frontview.errors import PlanningError
 from frontview.policies import PolicyContext, make_policy
-from frontview.policies.paper import PRESETS
+from frontview.policies.paper import PRESETS, slack_goals
 from frontview.policies.registry import make_options, split_policy_spec
 
 SPEC = ViewSpec(2.0, 0.4)
@@ -47,3 +50,76 @@ def test_calm_never_merges_held_groups_while_stable_and_the_paper_do():
     assert paper[1] == ((0, 1),)
     assert stable[-1] == ((0, 1),)
     assert all(groups == ((0,), (1,)) for groups in calm)
+
+
+def _one_target_plan(goal, robot=0):
+    from frontview.scheduling import Plan
+
+    return Plan(groups=((0,),), goals=[goal], scores=[1.0], unique=[True], assignment=[robot],
+                n_robots=1, n_targets=1)
+
+
+@given(bearing=st.floats(-np.pi, np.pi), heading=st.floats(-np.pi, np.pi),
+       slack=st.floats(0.0, np.pi / 2), dist=st.floats(0.1, 5.0))
+def test_slack_goal_keeps_the_distance_and_stays_within_the_slack(bearing, heading, slack,
+                                                                  dist):
+    target = np.array([[0.3, -0.2, heading]])
+    best = target[0, :2] + 2.0 * np.array([np.cos(heading), np.sin(heading)])
+    robot = target[:, :2] + dist * np.array([[np.cos(bearing), np.sin(bearing)]])
+    goal = slack_goals(_one_target_plan(best), robot, target, slack)[0]
+    off = goal - target[0, :2]
+    assert np.hypot(*off) == pytest.approx(2.0)
+    turn = abs(np.angle(np.exp(1j * (np.arctan2(off[1], off[0]) - heading))))
+    want = min(abs(np.angle(np.exp(1j * (bearing - heading)))), slack)
+    assert turn == pytest.approx(want, abs=1e-9)
+    # the view from the turned goal loses at most eq. (2)'s (1 - cos slack) / 2
+    assert float(evaluate(goal, target[0], SPEC)) >= 0.5 * (1 + np.cos(slack)) - 1e-9
+
+
+def test_slack_goals_leave_groups_unserved_goals_and_the_optimum_alone():
+    from frontview.scheduling import Plan
+
+    plan = Plan(groups=((0, 1), (2,)), goals=[[0.5, 2.0], [5.0, 2.0]], scores=[0.9, 1.0],
+                unique=[True, True], assignment=[0, -1], n_robots=1, n_targets=3)
+    tgt = np.array([[0.0, 0.0, np.pi / 2], [1.0, 0.0, np.pi / 2], [5.0, 0.0, np.pi / 2]])
+    out = slack_goals(plan, np.array([[3.0, 3.0]]), tgt, 0.5)
+    assert out.tolist() == [[0.5, 2.0], [5.0, 2.0]]
+    # a robot already on the optimum's bearing, or on its target, keeps the optimum
+    on_line = slack_goals(_one_target_plan([0.0, 2.0]), np.array([[0.0, 5.0]]), tgt[:1], 0.5)
+    on_top = slack_goals(_one_target_plan([0.0, 2.0]), np.array([[0.0, 0.0]]), tgt[:1], 0.5)
+    assert on_line[0] == pytest.approx([0.0, 2.0]) and on_top[0] == pytest.approx([0.0, 2.0])
+
+
+def test_facing_slack_turns_the_goal_of_a_served_target_in_a_plan():
+    policy = make_policy("paper", CTX, facing_slack=0.5)
+    plain = make_policy("paper", CTX)
+    robots = [[2.0, 2.0], [9.0, 9.0]]
+    tgt = [[0.0, 0.0, np.pi / 2]]
+    got, ref = policy.plan(robots, tgt), plain.plan(robots, tgt)
+    assert got.assignment.tolist() == ref.assignment.tolist() == [0]
+    assert ref.goals[0] == pytest.approx([0.0, 2.0])
+    assert got.goals[0] == pytest.approx([2.0 * np.sin(0.5), 2.0 * np.cos(0.5)])
+
+
+@pytest.mark.parametrize(("options", "match"), [
+    ({"facing_slack": -0.1}, r"PaperOptions.facing_slack must be in \[0, pi/2\] or null"),
+    ({"facing_slack": 2.0}, r"PaperOptions.facing_slack must be in \[0, pi/2\]"),
+    ({"facing_slack": True}, r"PaperOptions.facing_slack must be"),
+])
+def test_facing_slack_validation(options, match):
+    with pytest.raises(PlanningError, match=match):
+        make_options("paper", options)
+
+
+def test_facing_slack_needs_the_open_plane():
+    from frontview.policies.paper import PaperPolicy
+
+    with pytest.raises(PlanningError, match=r"PaperPolicy.facing_slack must be in \[0, pi/2\]"):
+        PaperPolicy(SPEC, facing_slack=float("nan"))
+    with pytest.raises(PlanningError, match=r"PaperPolicy\.facing_slack needs the open plane"):
+        PaperPolicy(SPEC, facing_slack=0.3, placer=lambda *a, **k: None)
+    from frontview.world import Region
+
+    world_ctx = PolicyContext(spec=SPEC, world=Region(boundary=[[0, 0], [5, 0], [5, 5], [0, 5]]))
+    with pytest.raises(PlanningError, match=r"PaperOptions\.facing_slack needs the open plane"):
+        make_policy("paper", world_ctx, facing_slack=0.3)

@@ -47,6 +47,15 @@ reserve_distance : float
 sleep : bool
     Released robots turn their camera off (the battery's ``sleep_power``);
     default False.
+facing_slack : float or None
+    Open plane only: a robot watching one target keeps its bearing from the
+    target while that is within this angle, rad (in [0, pi/2]), of the
+    optimal one, and only its distance is corrected: its goal is the optimum
+    turned about the target onto the nearest bearing within the slack. Eq. (2)
+    is flat at its optimum (an angle ``e`` off costs ``(1 - cos e) / 2``:
+    2% at 0.3 rad) while eq. (1) is not, and the optimum of a random-walk
+    target swings sideways with every turn of its heading. Default None (the
+    optimum).
 
 Presets
 -------
@@ -69,19 +78,24 @@ Presets
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import math
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
+import numpy as np
+
+from .._validate import FloatArray
 from ..errors import PlanningError
-from ..scheduling import Planner
+from ..scheduling import Plan, Planner
 from ..scheduling.assignment import ASSIGNMENT_RULES, make_assignment_rule
+from ..scheduling.grouping import as_targets
 from ..scheduling.memory import PREDICT_MODES
 from .context import PolicyContext
 from .registry import register_policy
 
-__all__ = ["PRESETS", "PaperOptions", "PaperPolicy"]
+__all__ = ["PRESETS", "PaperOptions", "PaperPolicy", "slack_goals"]
 
 
 PRESETS: dict[str, str] = {
@@ -117,6 +131,7 @@ class PaperOptions:
     reserve: float | None = None
     reserve_distance: float = 1.0
     sleep: bool = False
+    facing_slack: float | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.assignment, str) or self.assignment not in ASSIGNMENT_RULES:
@@ -145,7 +160,7 @@ class PaperOptions:
 
 
 @register_policy
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class PaperPolicy(Planner):
     """The paper's scheduler as a registered policy: a :class:`~frontview.scheduling.Planner`.
 
@@ -162,6 +177,20 @@ class PaperPolicy(Planner):
                               "rule (greedy: closest free robot)")
     Options: ClassVar[type] = PaperOptions
 
+    facing_slack: float | None = None
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        fs = self.facing_slack
+        if fs is not None:
+            if (not isinstance(fs, (int, float)) or isinstance(fs, bool) or not math.isfinite(fs)
+                    or not 0.0 <= fs <= 0.5 * math.pi):
+                raise PlanningError(f"PaperPolicy.facing_slack must be in [0, pi/2] or None, "
+                                    f"got {fs!r}")
+            if self.placer is not None:
+                raise PlanningError("PaperPolicy.facing_slack needs the open plane (no placer): "
+                                    "a turned goal may not be free or see its target")
+
     @classmethod
     def from_context(cls, context: PolicyContext, options: Any) -> PaperPolicy:
         """The planner for ``context``, placing in its world."""
@@ -172,6 +201,9 @@ class PaperPolicy(Planner):
         if options.reserve is not None and context.capacities is None:
             raise PlanningError("PaperOptions.reserve needs the robots' batteries "
                                 "(PolicyContext.capacities)")
+        if options.facing_slack is not None and context.placer is not None:
+            raise PlanningError("PaperOptions.facing_slack needs the open plane (the scenario "
+                                "has a world)")
         return cls(context.spec, threshold=options.threshold,
                    assignment=make_assignment_rule(options.assignment, **extra),
                    hysteresis=options.hysteresis,
@@ -181,7 +213,61 @@ class PaperPolicy(Planner):
                    lead_max=options.lead_max, robot_speed=context.max_speeds,
                    plan_dt=context.plan_dt, reserve=options.reserve,
                    reserve_distance=options.reserve_distance, capacity=context.capacities,
-                   sleep=options.sleep)
+                   sleep=options.sleep, facing_slack=options.facing_slack)
+
+    def plan(
+        self,
+        robots: Any,
+        targets: Any,
+        *,
+        available: Any = None,
+        energy_used: Any = None,
+        previous: Plan | None = None,
+    ) -> Plan:
+        """:meth:`Planner.plan`; with ``facing_slack``, single-target goals turned toward
+        their robots (:func:`slack_goals`)."""
+        plan = super().plan(robots, targets, available=available, energy_used=energy_used,
+                            previous=previous)
+        if self.facing_slack is None or not plan.groups:
+            return plan
+        goals = slack_goals(plan, np.asarray(robots, dtype=np.float64)[:, :2],
+                            as_targets(targets), float(self.facing_slack))
+        return dataclasses.replace(plan, goals=goals)
+
+
+def slack_goals(plan: Plan, robots: FloatArray, targets: FloatArray, slack: float) -> FloatArray:
+    """``plan.goals`` with each served single-target goal turned about its target onto the
+    bearing of its robot, by at most ``slack`` rad (see ``facing_slack``).
+
+    Examples
+    --------
+    A target at the origin facing +y has its optimum at (0, 2); a robot at
+    (2, 2) bears 45 degrees off it, so with a slack of 0.5 rad the goal turns
+    by 0.5 rad toward it, at the same distance:
+
+    >>> p = Plan(groups=((0,),), goals=[[0.0, 2.0]], scores=[1.0], unique=[True],
+    ...          assignment=[0], n_robots=1, n_targets=1)
+    >>> slack_goals(p, np.array([[2.0, 2.0]]), np.array([[0.0, 0.0, np.pi / 2]]), 0.5).round(4)
+    array([[0.9589, 1.7552]])
+    >>> slack_goals(p, np.array([[0.1, 2.0]]), np.array([[0.0, 0.0, np.pi / 2]]), 0.5).round(4)
+    array([[0.0999, 1.9975]])
+    """
+    goals = np.array(plan.goals, dtype=np.float64, copy=True)
+    sizes = np.fromiter((len(g) for g in plan.groups), dtype=np.int64, count=len(plan.groups))
+    rows = np.flatnonzero((sizes == 1) & (plan.assignment >= 0))
+    if rows.size == 0:
+        return goals
+    tgt = targets[[plan.groups[i][0] for i in rows], :2]
+    offset = goals[rows] - tgt
+    bearing = robots[plan.assignment[rows]] - tgt
+    radius = np.hypot(offset[:, 0], offset[:, 1])
+    best = np.arctan2(offset[:, 1], offset[:, 0])
+    off = np.angle(np.exp(1j * (np.arctan2(bearing[:, 1], bearing[:, 0]) - best)))
+    # a robot on its target has no bearing: keep the optimum
+    off = np.where(np.hypot(bearing[:, 0], bearing[:, 1]) > 0, off, 0.0)
+    turn = best + np.clip(off, -slack, slack)
+    goals[rows] = tgt + radius[:, None] * np.column_stack([np.cos(turn), np.sin(turn)])
+    return goals
 
 
 def _check_memory(options: PaperOptions) -> None:
@@ -205,3 +291,6 @@ def _check_memory(options: PaperOptions) -> None:
                             f"got {options.predict!r}")
     if not isinstance(options.sleep, bool):
         raise PlanningError(f"PaperOptions.sleep must be true or false, got {options.sleep!r}")
+    fs = options.facing_slack
+    if fs is not None and not (number(fs) and 0.0 <= fs <= 0.5 * math.pi):
+        raise PlanningError(f"PaperOptions.facing_slack must be in [0, pi/2] or null, got {fs!r}")
