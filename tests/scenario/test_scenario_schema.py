@@ -169,12 +169,13 @@ ERRORS = [
     ),
     (
         lambda d: d.update(controller={"kind": "kanayma"}),
-        r"controller\.kind: expected one of go_to_point, kanayama, found 'kanayma'; "
+        r"controller\.kind: expected one of go_to_point, kanayama, pursuit, found 'kanayma'; "
         r"did you mean 'kanayama'\?",
     ),
     (
         lambda d: d.update(controller={"k_x": 1.0}),
-        r"controller\.kind: missing required key \(expected one of go_to_point, kanayama\)",
+        r"controller\.kind: missing required key "
+        r"\(expected one of go_to_point, kanayama, pursuit\)",
     ),
     (
         lambda d: d.update(controller={"kind": "kanayama", "k_x": -1.0}),
