@@ -71,9 +71,12 @@ Presets
   96 against 67). Shared cameras are what churn: on random-walk targets a
   group formed at a score of 0.9 breaks after 6 s on average, and each
   shared camera costs a handoff when it forms and one when it breaks.
+* ``calm-open``: ``calm`` with ``facing_slack=0.5`` (open plane only).
 * ``endurance``: ``stable`` with a fine battery reserve (tiers of 10%, half
-  a metre each) and sleeping released robots: the first battery runs out
-  later than with closest-robot assignment, for a little mean evaluation.
+  a metre each), sleeping released robots and ``facing_slack=0.5`` (open
+  plane only): the first battery runs out about 1.75 times later than with
+  closest-robot assignment (``nearest:sleep=true``), at a higher mean
+  evaluation, because robots drive less.
 """
 
 from __future__ import annotations
@@ -101,8 +104,10 @@ __all__ = ["PRESETS", "PaperOptions", "PaperPolicy", "slack_goals"]
 PRESETS: dict[str, str] = {
     "stable": "paper:hysteresis_distance=0.3:group_hysteresis=0.2:group_patience=10",
     "calm": "paper:hysteresis_distance=0.3:group_hysteresis=0.5:group_patience=1000",
+    "calm-open": ("paper:hysteresis_distance=0.3:group_hysteresis=0.5:group_patience=1000:"
+                  "facing_slack=0.5"),
     "endurance": ("paper:hysteresis_distance=0.3:group_hysteresis=0.2:group_patience=10:"
-                  "reserve=0.1:reserve_distance=0.5:sleep=true"),
+                  "reserve=0.1:reserve_distance=0.5:sleep=true:facing_slack=0.5"),
 }
 """Named option sets of ``"paper"`` as policy specs (see the module docstring)."""
 
