@@ -123,3 +123,25 @@ def test_facing_slack_needs_the_open_plane():
     world_ctx = PolicyContext(spec=SPEC, world=Region(boundary=[[0, 0], [5, 0], [5, 5], [0, 5]]))
     with pytest.raises(PlanningError, match=r"PaperOptions\.facing_slack needs the open plane"):
         make_policy("paper", world_ctx, facing_slack=0.3)
+
+
+def test_a_preset_name_is_a_policy_spec_and_takes_further_options():
+    from frontview.policies import parse_policy_spec
+    from frontview.policies.paper import PRESETS
+
+    calm = parse_policy_spec("calm")
+    assert calm.kind == "paper" and calm == parse_policy_spec(PRESETS["calm"])
+    tuned = parse_policy_spec("calm:group_patience=5")
+    assert tuned.options.group_patience == 5 and tuned.options.group_hysteresis == 0.5
+
+
+def test_an_unknown_policy_name_lists_the_presets_too():
+    import pytest
+
+    from frontview.errors import UnknownNameError
+    from frontview.policies import parse_policy_spec
+
+    with pytest.raises(UnknownNameError, match=r"unknown policy 'calmer' \(choose from acmommt, "
+                       r"nearest, paper, static, or a preset of paper: calm, calm-open, "
+                       r"endurance, stable\)"):
+        parse_policy_spec("calmer")

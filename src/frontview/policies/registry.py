@@ -14,7 +14,7 @@ from dataclasses import dataclass, fields
 from typing import Any
 
 from .._registry import Registry
-from ..errors import PlanningError
+from ..errors import PlanningError, UnknownNameError
 from .base import Policy
 from .context import PolicyContext
 
@@ -134,14 +134,35 @@ def parse_policy_spec(text: str) -> PolicyChoice:
 def split_policy_spec(text: str) -> tuple[str, dict[str, Any]]:
     """``NAME[:KEY=VALUE...]`` as the name and the options given (not yet validated).
 
+    ``NAME`` may also be a preset of the paper policy
+    (:data:`frontview.policies.paper.PRESETS`: ``stable``, ``calm``,
+    ``calm-open``, ``endurance``): its options, then those given after it.
+
     Examples
     --------
     >>> split_policy_spec("paper:assignment=energy:energy_weight=0.2")
     ('paper', {'assignment': 'energy', 'energy_weight': 0.2})
+    >>> split_policy_spec("stable:group_patience=4")
+    ('paper', {'hysteresis_distance': 0.3, 'group_hysteresis': 0.2, 'group_patience': 4})
     """
+    from .paper import PRESETS
+
+    name, options = _split(str(text))
+    if name in PRESETS:
+        name, preset = _split(PRESETS[name])
+        options = {**preset, **options}
+    elif name not in POLICIES:
+        raise UnknownNameError(
+            f"unknown policy {name!r} (choose from {', '.join(sorted(POLICIES))}, or a preset "
+            f"of paper: {', '.join(sorted(PRESETS))})"
+        )
+    return name, options
+
+
+def _split(text: str) -> tuple[str, dict[str, Any]]:
     import yaml
 
-    name, *pairs = str(text).split(":")
+    name, *pairs = text.split(":")
     options: dict[str, Any] = {}
     for pair in pairs:
         key, sep, value = pair.partition("=")
