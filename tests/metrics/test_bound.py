@@ -125,3 +125,7 @@ def test_handoff_causes_add_up_to_churns_handoffs():
     c = churn(tr)
     assert sum(handoff_causes(tr).values()) == round(c.handoffs_per_target_minute
                                                      * c.target_minutes)
+    # metrics.json carries the same counts
+    from frontview.metrics import compute_metrics
+
+    assert compute_metrics(tr).to_dict()["handoff_causes"] == handoff_causes(tr)

@@ -40,6 +40,11 @@ is present at every sample and nothing changes.
     Handoffs, and the summed changes of the number of cameras used between
     planning steps, per target per minute of presence
     (:func:`frontview.metrics.bound.churn`).
+``handoff_causes``
+    The handoffs by what happened to the target's group: its robot's battery
+    emptied, the group moved whole to another robot, the target joined another
+    group, split off its group, or was regrouped otherwise
+    (:func:`frontview.metrics.bound.handoff_causes`).
 ``gospa_mean``, ``identity_switches``, ``identity_switches_per_target``, ``track_purity``,
 ``time_to_track_mean``, ``time_to_track_share``, ``tracks_confirmed_mean``
     With a tracker (None without one): mean GOSPA, identity switches (in all
@@ -189,6 +194,7 @@ class Metrics:
     efficiency: float | None = None
     handoffs_per_target_minute: float = 0.0
     camera_changes_per_target_minute: float = 0.0
+    handoff_causes: dict[str, int] | None = None
     faults: tuple[dict[str, Any], ...] | None = None
     personal_space: float = 0.0
     min_target_distance: float | None = None
@@ -199,6 +205,8 @@ class Metrics:
         out["distance"] = list(self.distance)
         out["energy"] = list(self.energy)
         out["faults"] = None if self.faults is None else [dict(f) for f in self.faults]
+        out["handoff_causes"] = None if self.handoff_causes is None else dict(
+            self.handoff_causes)
         return out
 
     def __repr__(self) -> str:
@@ -485,13 +493,14 @@ def _faults(trace: Trace, threshold: float) -> tuple[dict[str, Any], ...] | None
 
 
 def _bound_and_churn(trace: Trace, mean_evaluation: float) -> dict[str, Any]:
-    from .bound import churn, efficiency, reference_bound
+    from .bound import churn, efficiency, handoff_causes, reference_bound
 
     bound = reference_bound(trace)
     moves = churn(trace)
     return {"bound": bound, "efficiency": efficiency(mean_evaluation, bound),
             "handoffs_per_target_minute": moves.handoffs_per_target_minute,
-            "camera_changes_per_target_minute": moves.camera_changes_per_target_minute}
+            "camera_changes_per_target_minute": moves.camera_changes_per_target_minute,
+            "handoff_causes": handoff_causes(trace)}
 
 
 def _estimation_errors(trace: Trace) -> dict[str, Any]:
