@@ -30,6 +30,10 @@ __all__ = [
 CHUNK_ELEMENTS = 1 << 20
 #: Block size of :func:`segments_cross`: its many passes are fastest when a block fits in cache.
 SEGMENT_CHUNK = 1 << 15
+#: Cells along the longer side of the raster that tells points surely inside the region
+#: (:meth:`EdgeIndex.surely_inside_points`): points nearer the walls than about a cell get
+#: the exact test.
+RASTER_CELLS = 256
 
 
 def cross2(ax: FloatArray, ay: FloatArray, bx: FloatArray, by: FloatArray) -> FloatArray:
@@ -157,6 +161,7 @@ class EdgeIndex:
     def __init__(self, edges: FloatArray) -> None:
         self.edges = np.array(edges, dtype=np.float64, order="C").reshape(-1, 2, 2)
         self._grid: tuple[Any, ...] | None = None
+        self._sure: tuple[Any, ...] | None = None
         self._eps = 0.0
 
     def __repr__(self) -> str:
@@ -201,6 +206,41 @@ class EdgeIndex:
             np.ascontiguousarray(p, dtype=np.float64), np.ascontiguousarray(q, dtype=np.float64),
             self.edges, *fast[1], self._eps))
 
+
+    def _raster(self, fast: tuple[Any, tuple[Any, ...]]) -> tuple[Any, ...]:
+        """The kernels' raster of cells surely inside the region (built on first use)."""
+        if self._sure is None:
+            lo = self.edges.reshape(-1, 2).min(axis=0)
+            hi = self.edges.reshape(-1, 2).max(axis=0)
+            side = max(float((hi - lo).max()), 1e-9)
+            h = side / RASTER_CELLS
+            nx, ny = (max(1, math.ceil(float(x) / h)) for x in (hi - lo) + 1e-12)
+            sure = fast[0].sure_cells(self.edges, float(lo[0]), float(lo[1]), h, nx, ny,
+                                      self._eps)
+            self._sure = (sure, float(lo[0]), float(lo[1]), h)
+        return self._sure
+
+    def surely_inside_points(self, p: FloatArray) -> np.ndarray:
+        """Whether each point surely lies in the closed region (more than a rounding margin
+        from every edge, by a raster built once), shape (N,). All False without the kernels.
+        """
+        fast = self.kernels()
+        if fast is None or not len(p):
+            return np.zeros(len(p), dtype=bool)
+        return np.asarray(fast[0].sure_points(np.ascontiguousarray(p, dtype=np.float64),
+                                              *self._raster(fast)))
+
+    def plain_view(self, p: FloatArray, q: FloatArray) -> np.ndarray:
+        """Whether both ends of each segment ``p[i] -> q[i]`` surely lie in the closed region
+        the edges bound and the segment surely does too (no exact test needed), shape (N,).
+        All False without the kernels.
+        """
+        fast = self.kernels()
+        if fast is None or not len(p):
+            return np.zeros(len(p), dtype=bool)
+        return np.asarray(fast[0].plain_view(
+            np.ascontiguousarray(p, dtype=np.float64), np.ascontiguousarray(q, dtype=np.float64),
+            *self._raster(fast), self.edges, *fast[1], self._eps))
 
 def ring_edges(geom: BaseGeometry) -> FloatArray:
     """All ring edges of a (Multi)Polygon, shape (E, 2, 2), zero-length edges dropped.

@@ -407,18 +407,50 @@ def velocities(p: np.ndarray, vp: np.ndarray, vc: np.ndarray, r: np.ndarray, vma
 
 
 @njit(cache=True)
+def _strip(x: np.ndarray, order: np.ndarray, xi: float, far: float) -> tuple[int, int]:
+    """The range of ``order`` (x ascending) whose x lie within ``far`` of ``xi``."""
+    lo, hi = 0, x.shape[0]
+    while lo < hi:  # first with x >= xi - far
+        mid = (lo + hi) // 2
+        if x[order[mid]] < xi - far:
+            lo = mid + 1
+        else:
+            hi = mid
+    end = lo
+    while end < x.shape[0] and x[order[end]] <= xi + far:
+        end += 1
+    return lo, end
+
+
+@njit(cache=True)
 def steps_safe(p: np.ndarray, w: np.ndarray, r: np.ndarray, vmax: np.ndarray,
                edges: np.ndarray, q: np.ndarray, u: np.ndarray, rk: np.ndarray,
                dt: float) -> np.ndarray:
-    """:func:`avoidance.step_is_safe` for validated arrays (see there)."""
-    m, n_pts = p.shape[0], w.shape[1]
+    """:func:`avoidance.step_is_safe` for validated arrays (see there).
+
+    Neighbours and movers come from a sweep along x (sorted once): only those in a strip
+    as wide as the farthest reach are tested, which gives the all-pairs answer since a
+    step is safe when no half-plane within reach is violated, in any order.
+    """
+    m, n_pts, n_mov = p.shape[0], w.shape[1], q.shape[0]
     ok = np.ones(m, dtype=np.bool_)
     r_top, v_top = r.max(), vmax.max()
+    px = p[:, 0].copy()
+    order = np.argsort(px)
+    qx = q[:, 0].copy()
+    q_order = np.argsort(qx)
+    speed = np.empty(n_mov)
+    for k in range(n_mov):
+        speed[k] = math.hypot(u[k, 0], u[k, 1])
+    rk_top = rk.max() if n_mov else 0.0
+    u_top = speed.max() if n_mov else 0.0
     for i in range(m):
         pix, piy, ri, vi = p[i, 0], p[i, 1], r[i], vmax[i]
         safe = True
         far = (ri + r_top + (vi + v_top) * dt) * (1.0 + 1e-9)
-        for j in range(m):
+        lo, hi = _strip(px, order, pix, far)
+        for t in range(lo, hi):
+            j = order[t]
             if j == i or not safe:
                 continue
             dx, dy = p[j, 0] - pix, p[j, 1] - piy
@@ -447,13 +479,18 @@ def steps_safe(p: np.ndarray, w: np.ndarray, r: np.ndarray, vmax: np.ndarray,
                 for k in range(n_pts):
                     if nx * (w[i, k, 0] - pix) + ny * (w[i, k, 1] - piy) > rhs:
                         safe = False
-        for k in range(q.shape[0]):
+        if not safe or not n_mov:
+            ok[i] = safe
+            continue
+        lo, hi = _strip(qx, q_order, pix, (ri + rk_top + (vi + u_top) * dt) * (1.0 + 1e-9))
+        for t in range(lo, hi):
+            k = q_order[t]
             if not safe:
                 break
             dx, dy = q[k, 0] - pix, q[k, 1] - piy
             d = math.hypot(dx, dy)
             rr = ri + rk[k]
-            if d < rr + (vi + math.hypot(u[k, 0], u[k, 1])) * dt:
+            if d < rr + (vi + speed[k]) * dt:
                 dd = max(d, _TINY)
                 nx, ny = dx / dd, dy / dd
                 rhs = d - rr + 1e-12
@@ -666,4 +703,112 @@ def surely_inside(p: np.ndarray, q: np.ndarray, edges: np.ndarray, start: np.nda
                     if mx < ax + (my - ay) * (bx - ax) / (by - ay):
                         inside = not inside
         out[s] = inside
+    return out
+
+
+
+@njit(cache=True)
+def sure_cells(edges: np.ndarray, x0: float, y0: float, h: float, nx: int, ny: int,
+               eps: float) -> np.ndarray:
+    """Raster ``(nx, ny)`` of the square cells of side h (from x0, y0) that lie inside the
+    region the edges bound with no edge within eps of them.
+
+    A cell is near an edge when its centre is within half its diagonal plus eps of it;
+    a cell no edge is near lies wholly on its centre's side, told by the even-odd rule
+    along its row (robust there, the centre being far from every edge).
+    """
+    near = np.zeros((nx, ny), dtype=np.bool_)
+    reach = 0.5 * h * math.sqrt(2.0) * (1.0 + 1e-9) + eps
+    for e in range(edges.shape[0]):
+        ax, ay, bx, by = edges[e, 0, 0], edges[e, 0, 1], edges[e, 1, 0], edges[e, 1, 1]
+        i0 = max(math.floor((min(ax, bx) - reach - x0) / h), 0)
+        i1 = min(math.floor((max(ax, bx) + reach - x0) / h), nx - 1)
+        j0 = max(math.floor((min(ay, by) - reach - y0) / h), 0)
+        j1 = min(math.floor((max(ay, by) + reach - y0) / h), ny - 1)
+        for gi in range(i0, i1 + 1):
+            for gj in range(j0, j1 + 1):
+                if not near[gi, gj]:
+                    cx, cy = x0 + (gi + 0.5) * h, y0 + (gj + 0.5) * h
+                    if _closest_on_edge(cx, cy, edges, e)[2] <= reach:
+                        near[gi, gj] = True
+    out = np.zeros((nx, ny), dtype=np.bool_)
+    xs = np.empty(edges.shape[0])
+    for gj in range(ny):
+        cy = y0 + (gj + 0.5) * h
+        n = 0
+        for e in range(edges.shape[0]):
+            ay, by = edges[e, 0, 1], edges[e, 1, 1]
+            if (ay > cy) != (by > cy):
+                ax, bx = edges[e, 0, 0], edges[e, 1, 0]
+                xs[n] = ax + (cy - ay) * (bx - ax) / (by - ay)
+                n += 1
+        cuts = np.sort(xs[:n])
+        k = 0
+        for gi in range(nx):
+            cx = x0 + (gi + 0.5) * h
+            while k < n and cuts[k] <= cx:
+                k += 1
+            out[gi, gj] = (n - k) % 2 == 1 and not near[gi, gj]
+    return out
+
+
+@njit(cache=True)
+def _sure_point(x: float, y: float, sure: np.ndarray, x0: float, y0: float,
+                h: float) -> bool:
+    gi = math.floor((x - x0) / h)
+    gj = math.floor((y - y0) / h)
+    if gi < 0 or gj < 0 or gi >= sure.shape[0] or gj >= sure.shape[1]:
+        return False
+    return sure[gi, gj]
+
+
+@njit(cache=True)
+def sure_points(p: np.ndarray, sure: np.ndarray, x0: float, y0: float,
+                h: float) -> np.ndarray:
+    """Whether each point lies in a cell of the :func:`sure_cells` raster."""
+    out = np.zeros(p.shape[0], dtype=np.bool_)
+    for s in range(p.shape[0]):
+        out[s] = _sure_point(p[s, 0], p[s, 1], sure, x0, y0, h)
+    return out
+
+
+@njit(cache=True)
+def plain_view(p: np.ndarray, q: np.ndarray, sure: np.ndarray, sx0: float, sy0: float,
+               h: float, edges: np.ndarray, start: np.ndarray, items: np.ndarray, x0: float,
+               y0: float, cell: float, nx: int, ny: int, eps: float) -> np.ndarray:
+    """Pairs whose both ends lie in sure cells (:func:`sure_cells`) and whose segment
+    crosses no edge and surely lies in the region (:func:`surely_inside`). False where
+    only an exact test can tell.
+    """
+    out = np.zeros(p.shape[0], dtype=np.bool_)
+    for s in range(p.shape[0]):
+        out[s] = (_sure_point(p[s, 0], p[s, 1], sure, sx0, sy0, h)
+                  and _sure_point(q[s, 0], q[s, 1], sure, sx0, sy0, h)
+                  and not _hits(p[s, 0], p[s, 1], q[s, 0], q[s, 1], edges, start, items, x0,
+                                y0, cell, nx, ny))
+    which = np.flatnonzero(out)
+    if which.shape[0]:
+        ok = surely_inside(p[which], q[which], edges, start, items, x0, y0, cell, nx, ny, eps)
+        for t in range(which.shape[0]):
+            out[which[t]] = ok[t]
+    return out
+
+
+@njit(cache=True)
+def best_pairs(leave: np.ndarray, between: np.ndarray, reach: np.ndarray) -> np.ndarray:
+    """For each row i, the flat index ``f * v + l`` of the least ``(leave[i, f] +
+    between[f, l]) + reach[i, l]``, the first in C order among ties (numpy's argmin of
+    the summed ``(n, v, v)`` array, without it)."""
+    n, v = leave.shape
+    out = np.zeros(n, dtype=np.int64)
+    for i in range(n):
+        best = (leave[i, 0] + between[0, 0]) + reach[i, 0]
+        at = 0
+        for f in range(v):
+            lf = leave[i, f]
+            for m in range(v):
+                t = (lf + between[f, m]) + reach[i, m]
+                if t < best:
+                    best, at = t, f * v + m
+        out[i] = at
     return out

@@ -167,6 +167,7 @@ class Navigator:
         self._detour = np.zeros(0, dtype=int)
         self.n_replans = 0
         self._flat: tuple[FloatArray, np.ndarray, np.ndarray] | None = None
+        self._used = 0  # points of the flat buffer in use
 
     def __repr__(self) -> str:
         return f"Navigator(n_robots={len(self.goals)}, roadmap={self.roadmap!r})"
@@ -201,11 +202,26 @@ class Navigator:
         if not len(which):
             return
         routes = self.roadmap._routes(p[which], self.goals[which])
-        for i, pts in zip(which.tolist(), routes, strict=True):
-            self.paths[i] = p[i][None].copy() if pts is None else pts
+        new = [p[i][None].copy() if pts is None else pts
+               for i, pts in zip(which.tolist(), routes, strict=True)]
+        for i, pts in zip(which.tolist(), new, strict=True):
+            self.paths[i] = pts
         self.index[which] = 0
-        self._flat = None
         self.n_replans += len(which)
+        if self._flat is None:
+            return
+        # new paths go after the used part of the flat buffer (rebuilt when it is full), so
+        # that a step that replans a few robots does not gather every path again
+        flat, offsets, last = self._flat
+        lengths = np.fromiter((len(w) for w in new), dtype=np.intp, count=len(new))
+        total = int(lengths.sum())
+        if self._used + total > len(flat):
+            self._flat = None
+            return
+        flat[self._used:self._used + total] = np.concatenate(new)
+        offsets[which] = self._used + np.cumsum(lengths) - lengths
+        last[which] = lengths - 1
+        self._used += total
 
     def _clear(self, p: FloatArray, q: FloatArray) -> np.ndarray:
         """Whether a robot centred at p can move straight to q without touching a wall."""
@@ -299,8 +315,13 @@ class Navigator:
         if self._flat is None:
             lengths = np.array([len(w) for w in self.paths], dtype=np.intp)
             offsets = np.concatenate([[0], np.cumsum(lengths)[:-1]]).astype(np.intp)
-            flat = np.concatenate(self.paths) if self.paths else np.zeros((0, 2))
-            self._flat = (np.ascontiguousarray(flat, dtype=np.float64), offsets, lengths - 1)
+            used = int(lengths.sum())
+            # room for later paths (see _plan): as many points again, and some
+            flat = np.zeros((2 * used + 64, 2))
+            if self.paths:
+                flat[:used] = np.concatenate(self.paths)
+            self._flat = (flat, offsets, lengths - 1)
+            self._used = used
         return self._flat
 
     def _waypoints(self, index: np.ndarray, robots: np.ndarray | None = None) -> FloatArray:

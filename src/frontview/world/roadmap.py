@@ -25,6 +25,7 @@ from scipy.sparse.csgraph import dijkstra
 
 from .._validate import FloatArray, as_points
 from ..errors import PlanningError
+from . import _kernels
 from ._geometry import EdgeIndex, polygon_parts, ring_edges
 from .region import Region
 
@@ -155,6 +156,13 @@ class Roadmap:
             out[exact] = ok
         return out
 
+    def surely_free(self, points: FloatArray) -> np.ndarray:
+        """Points ``(N, 2)`` surely in :attr:`space` (more than a rounding margin inside); all
+        False without the compiled kernels. Such points are their own
+        :meth:`Region.nearest_free <frontview.world.Region.nearest_free>` at the clearance.
+        """
+        return self._sight.surely_inside_points(points)
+
     def shortest_path(self, start: Any, goal: Any) -> Path:
         """The shortest path from ``start`` to ``goal`` (each shape (2,)); as ``shortest_paths``."""
         s = as_points(start, "start", 2)
@@ -194,6 +202,26 @@ class Roadmap:
         m = len(s0)
         if m == 0:
             return []
+        # both ends surely with clearance and the goal surely in plain view (the kernels'
+        # cheap tests, False when unsure): the path below is start -> goal, no shapely needed
+        plain = self._sight.plain_view(s0, g0)
+        if not plain.any():
+            return self._exact_routes(s0, g0)
+        routes: list[FloatArray | None] = [None] * m
+        which = np.flatnonzero(plain)
+        pairs = np.stack([s0[which], g0[which]], axis=1)
+        apart = np.any(pairs[:, 1] != pairs[:, 0], axis=1).tolist()
+        for k, i in enumerate(which.tolist()):
+            routes[i] = pairs[k] if apart[k] else pairs[k, :1]
+        if len(which) < m:
+            rest = np.flatnonzero(~plain)
+            for i, pts in zip(rest.tolist(), self._exact_routes(s0[rest], g0[rest]), strict=True):
+                routes[i] = pts
+        return routes
+
+    def _exact_routes(self, s0: FloatArray, g0: FloatArray) -> list[FloatArray | None]:
+        """:meth:`_routes` with shapely's exact tests (m > 0)."""
+        m = len(s0)
         # points too close to a wall join the graph at their nearest point with clearance
         s = self.world.nearest_free(s0, clearance=self.clearance)
         g = self.world.nearest_free(g0, clearance=self.clearance)
@@ -248,27 +276,33 @@ class Roadmap:
             return out
         between, pred = self._node_paths()
         si, ni = np.repeat(np.arange(m), v), np.tile(np.arange(v), m)
-        seen = self._visible(s[si], self.nodes[ni]).reshape(m, v)
-        leave = np.where(seen, np.hypot(*(s[si] - self.nodes[ni]).T).reshape(m, v)
-                         + _ZERO_LENGTH, np.inf)
-        seen = self._visible(self.nodes[ni], g[si]).reshape(m, v)
-        reach = np.where(seen, np.hypot(*(self.nodes[ni] - g[si]).T).reshape(m, v)
-                         + _ZERO_LENGTH, np.inf)
+        # every start to every node and every node to every goal, in one sight test
+        seen = self._visible(np.concatenate([s[si], self.nodes[ni]]),
+                             np.concatenate([self.nodes[ni], g[si]]))
+        leave = np.where(seen[:m * v].reshape(m, v),
+                         np.hypot(*(s[si] - self.nodes[ni]).T).reshape(m, v) + _ZERO_LENGTH,
+                         np.inf)
+        reach = np.where(seen[m * v:].reshape(m, v),
+                         np.hypot(*(self.nodes[ni] - g[si]).T).reshape(m, v) + _ZERO_LENGTH,
+                         np.inf)
+        fast = _kernels.load()
         step = max(1, (1 << 21) // (v * v))  # robots per (robots, v, v) block
         for lo in range(0, m, step):
             hi = min(lo + step, m)
-            total = leave[lo:hi, :, None] + between[None] + reach[lo:hi, None, :]
-            best = total.reshape(hi - lo, -1).argmin(axis=1)
+            if fast is None:
+                total = leave[lo:hi, :, None] + between[None] + reach[lo:hi, None, :]
+                best = total.reshape(hi - lo, -1).argmin(axis=1)
+            else:  # the same sums and the same first least one, without the block
+                best = fast.best_pairs(leave[lo:hi], between, reach[lo:hi])
             for k, i in enumerate(range(lo, hi)):
                 first, last = divmod(int(best[k]), v)
-                if not np.isfinite(total[k, first, last]):
+                if not np.isfinite(leave[i, first] + between[first, last] + reach[i, last]):
                     continue
                 chain = [last]
                 while chain[-1] != first:
                     chain.append(int(pred[first, chain[-1]]))
                 out[i] = chain[::-1]
         return out
-
 
 def _reflex_corners(space: Any) -> FloatArray:
     """Vertices where the free space turns right (it is on the left of its oriented rings)."""
