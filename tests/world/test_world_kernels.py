@@ -161,3 +161,85 @@ def test_surely_inside_only_claims_what_shapely_confirms(seed):
     assert sure.sum() > 0.5 * covered.sum()  # most visible pairs skip shapely
     # and the roadmap's answers are shapely's
     np.testing.assert_array_equal(roadmap._visible(p, q), covered)
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.integers(0, 100_000))
+def test_raster_and_plain_view_only_claim_what_shapely_confirms(seed):
+    import shapely
+
+    from frontview.world.roadmap import Roadmap
+
+    region = random_region(seed)
+    roadmap = Roadmap(region, 0.2)
+    rng = np.random.default_rng(seed)
+    # points anywhere, and points right on the shrunk space's corners
+    corners = roadmap._edges[:, 0]
+    p = np.concatenate([rng.uniform(-1, 13, (400, 2)), corners])
+    q = np.concatenate([p[:400] + rng.normal(0, 1.5, (400, 2)), corners[::-1]])
+    sure = roadmap.surely_free(p)
+    inside = shapely.intersects_xy(roadmap.space, p[:, 0], p[:, 1])
+    assert not (sure & ~inside).any()
+    assert sure[:400].sum() > 0.7 * inside[:400].sum()  # it claims most of them
+    assert not sure[400:].any()  # never a point on the boundary
+    plain = roadmap._sight.plain_view(p, q)
+    both = inside & shapely.intersects_xy(roadmap.space, q[:, 0], q[:, 1])
+    exact = np.zeros(len(p), dtype=bool)
+    exact[both] = roadmap._visible(p[both], q[both])
+    assert not (plain & ~exact).any()
+    # well inside the shrunk space, short segments between such points: all claimed
+    deep = region.sample_free(50, seed=seed, clearance=0.2 + 2 * region.diameter / 256)
+    near = deep + rng.uniform(-0.01, 0.01, deep.shape)
+    ok = shapely.intersects_xy(region.eroded(0.2 + region.diameter / 256), near[:, 0], near[:, 1])
+    assert roadmap.surely_free(deep).all()
+    assert roadmap._sight.plain_view(deep[ok], near[ok]).all()
+    before = _kernels.use_kernels(False)
+    try:
+        assert not roadmap.surely_free(p).any() and not roadmap._sight.plain_view(p, q).any()
+    finally:
+        _kernels.use_kernels(before)
+
+
+@settings(max_examples=15, deadline=None)
+@given(st.integers(0, 100_000))
+def test_routes_with_the_plain_view_shortcut_equal_the_exact_routes(seed):
+    from frontview.world.roadmap import Roadmap
+
+    region = random_region(seed)
+    roadmap = Roadmap(region, 0.2)
+    rng = np.random.default_rng(seed)
+    s = region.sample_free(60, seed=seed, clearance=0.1)  # some nearer the walls than 0.2
+    g = np.concatenate([s[:30] + rng.normal(0, 0.3, (30, 2)), region.sample_free(30, seed=seed + 1)])
+    fast, slow = _both(lambda: roadmap._routes(s, g))
+    exact = roadmap._exact_routes(s, g)
+    for a, b, c in zip(fast, slow, exact, strict=True):
+        assert (a is None) == (b is None) == (c is None)
+        if a is not None:
+            np.testing.assert_array_equal(a, c)
+            np.testing.assert_array_equal(b, c)
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(0, 100_000), st.integers(1, 6), st.integers(1, 12))
+def test_best_pairs_is_numpys_argmin_of_the_sums(seed, n, v):
+    fast = _kernels.load()
+    rng = np.random.default_rng(seed)
+    # coarse values (ties) and unreachable entries (inf)
+    leave = np.where(rng.random((n, v)) < 0.3, np.inf, rng.integers(0, 4, (n, v)) * 0.5)
+    reach = np.where(rng.random((n, v)) < 0.3, np.inf, rng.integers(0, 4, (n, v)) * 0.5)
+    between = np.where(rng.random((v, v)) < 0.2, np.inf, rng.integers(0, 4, (v, v)) * 0.25)
+    want = (leave[:, :, None] + between[None] + reach[:, None, :]).reshape(n, -1).argmin(axis=1)
+    np.testing.assert_array_equal(fast.best_pairs(leave, between, reach), want)
+
+
+def test_the_path_buffer_grows_and_matches_the_paths():
+    region = random_region(3, n_obstacles=6)
+    nav = Navigator(region, NavigationParams(radius=0.15, max_speed=1.0, dt=0.1))
+    p = region.sample_free(10, seed=1, clearance=0.5)
+    rng = np.random.default_rng(0)
+    for k in range(40):  # goals that jump every step: a replan per robot per step
+        nav.set_goals(p, region.sample_free(10, seed=k + 2, clearance=0.5))
+        flat, offsets, last = nav._padded()
+        for i, path in enumerate(nav.paths):
+            np.testing.assert_array_equal(flat[offsets[i]:offsets[i] + last[i] + 1], path)
+        p = p + 0.1 * nav.step(p) + rng.normal(0, 1e-3, p.shape)

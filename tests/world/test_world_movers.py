@@ -209,3 +209,33 @@ def test_world_driver_passes_movers_to_the_emergency_stop():
     assert free[0, 0] > 2.0
     assert driver.emergency_stops == 1 and moved[0] == 0.0
     np.testing.assert_array_equal(stopped[0, :3], state[0, :3])
+
+
+def test_a_unicycle_outrunning_a_person_from_behind_does_not_stop():
+    # stepping ahead leaves it farther from the person than standing still would, so
+    # failing the mover check is no reason to stop (the walls and robots still are)
+    from frontview.config import IdlePolicy
+    from frontview.dynamics.unicycle import UnicycleLimits
+    from frontview.evaluation import ViewSpec
+    from frontview.sim.team import Team
+    from frontview.sim.world_mode import WorldDriver, default_navigation
+    from frontview.world.region import Region
+
+    hall = Region(boundary=[[0, 0], [12, 0], [12, 8], [0, 8]])
+    limits = UnicycleLimits()
+    team = Team(["unicycle"], limits)
+    poses = np.array([[4.0, 4.0, 0.0]])
+    driver = WorldDriver(hall, default_navigation(limits, 0.1), limits, 0.1, ViewSpec(2.0, 0.4),
+                         IdlePolicy(), poses)
+    state = team.initial_state(poses)
+    state[:, 3] = float(np.max(limits.max_speed))
+    r = driver.params.radius
+    gap = r + 0.3 + 0.01
+    person = (np.array([[4.0 - gap, 4.0]]), np.array([[1.0, 0.0]]), 0.3)  # faster, behind
+    out, moved, _ = driver.step(state, np.array([[10.0, 4.0]]), np.ones(1, dtype=bool), 0.1,
+                                team, movers=person)
+    assert driver.emergency_stops == 0 and driver.mover_stops == 0
+    assert driver.cornered == 1  # standing still fails the person's constraint as well
+    assert moved[0] > 0.0 and out[0, 0] > 4.0
+    meta = driver.meta()
+    assert meta["mover_stops"] == 0 and meta["cornered"] == 1

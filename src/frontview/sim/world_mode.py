@@ -116,6 +116,8 @@ class WorldDriver:
         )
         self._seen = 0
         self.emergency_stops = 0
+        self.mover_stops = 0  # of which for movers alone (standing still was better)
+        self.cornered = 0  # robot-steps whose step and standing still both fail the movers
 
     def _check_start(self, p: FloatArray) -> None:
         r = self.params.radius
@@ -148,6 +150,8 @@ class WorldDriver:
                 "max_edges": prm.max_edges,
             },
             "emergency_stops": self.emergency_stops,
+            "mover_stops": self.mover_stops,
+            "cornered": self.cornered,
             "idle": {
                 "kind": self.idle.kind, "cell": self.idle.cell, "decay": self.idle.decay,
                 "min_spacing": self.idle.min_spacing, "warmup": self.idle.warmup,
@@ -293,19 +297,28 @@ class WorldDriver:
     ) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Robots ``check`` whose step leaves their step-safety set stay put, speeds zero."""
         p = state[:, :2]
-        chord = out[:, :2] - p
-        # the apex of the arc's end tangents: along the start heading, half the chord
-        # length over the cosine of half the turn
-        dtheta = np.remainder(out[:, 2] - state[:, 2] + math.pi, _TWO_PI) - math.pi
-        half = 0.5 * np.hypot(chord[:, 0], chord[:, 1])
-        reach = half / np.maximum(np.cos(0.5 * dtheta), 1e-12)
-        ahead = np.column_stack([np.cos(state[:, 2]), np.sin(state[:, 2])])
-        reach = np.where(np.einsum("ij,ij->i", chord, ahead) < 0.0, -reach, reach)  # reversing
-        apex = p + reach[:, None] * ahead
-        points = np.stack([out[:, :2], apex], axis=1)
-        safe = step_is_safe(p, points, self.params.radius, self.vmax, self.world, dt=dt,
-                            movers=movers)
+        points, dtheta = _arc_points(state, out)
+        safe = step_is_safe(p, points, self.params.radius, self.vmax, self.world, dt=dt)
         stop = check & (~safe | (np.abs(dtheta) >= math.pi))
+        if movers is not None and len(movers[0]):
+            # against the movers (people, who walk on), standing still is no refuge: a robot
+            # whose step is safe from walls and robots stops for them only when that leaves
+            # it farther from their discs than its step does (as keep_clear in the open plane)
+            clear = check & ~stop
+            near = clear.copy()
+            near[clear] = ~step_is_safe(p[clear], points[clear], self.params.radius,
+                                        self.vmax[clear], None, dt=dt, movers=movers)
+            near &= np.any(out[:, :2] != p, axis=1)
+            if near.any():
+                q, u = np.asarray(movers[0], dtype=float), np.asarray(movers[1], dtype=float)
+                ahead = q + u * dt
+                stay = _gap(p[near], ahead) > _gap(out[near, :2], ahead)
+                self.mover_stops += int(stay.sum())
+                # cornered: standing still fails the movers' constraints as well
+                self.cornered += int((~step_is_safe(
+                    p[near], np.repeat(p[near][:, None], 2, axis=1), self.params.radius,
+                    self.vmax[near], None, dt=dt, movers=movers)).sum())
+                stop[np.flatnonzero(near)[stay]] = True
         if not stop.any():
             return out, moved, turned
         self.emergency_stops += int(stop.sum())
@@ -313,3 +326,24 @@ class WorldDriver:
         out[stop, :3] = state[stop, :3]
         out[stop, 3:] = 0.0
         return out, np.where(stop, 0.0, moved), np.where(stop, 0.0, turned)
+
+
+def _arc_points(state: FloatArray, out: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Each step's end and the apex of its arc's end tangents ``(M, 2, 2)``, and its turn."""
+    p = state[:, :2]
+    chord = out[:, :2] - p
+    # the apex: along the start heading, half the chord length over the cosine of half
+    # the turn
+    dtheta = np.remainder(out[:, 2] - state[:, 2] + math.pi, _TWO_PI) - math.pi
+    half = 0.5 * np.hypot(chord[:, 0], chord[:, 1])
+    reach = half / np.maximum(np.cos(0.5 * dtheta), 1e-12)
+    ahead = np.column_stack([np.cos(state[:, 2]), np.sin(state[:, 2])])
+    reach = np.where(np.einsum("ij,ij->i", chord, ahead) < 0.0, -reach, reach)  # reversing
+    apex = p + reach[:, None] * ahead
+    return np.stack([out[:, :2], apex], axis=1), dtheta
+
+
+def _gap(points: FloatArray, centres: FloatArray) -> FloatArray:
+    """Each point's least distance to the centres."""
+    return np.asarray(np.hypot(points[:, None, 0] - centres[None, :, 0],
+                               points[:, None, 1] - centres[None, :, 1]).min(axis=1))
