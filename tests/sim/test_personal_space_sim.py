@@ -66,11 +66,23 @@ def test_without_personal_space_the_robot_drives_onto_the_target():
     assert compute_metrics(trace).personal_space == 0.0
 
 
-def test_in_a_world_the_navigator_keeps_the_robot_out_of_the_disc():
+@pytest.mark.parametrize("body", ["disc", "unicycle"])
+def test_in_a_world_the_navigator_keeps_the_robot_out_of_the_disc(body):
     room = Region(boundary=[[-3, -3], [3, -3], [3, 3], [-3, 3]])
-    trace = _sim(0.5, world=room, bodies="disc").run(seed=0)
+    trace = _sim(0.5, world=room, bodies=body).run(seed=0)
     gap = np.hypot(*(trace.robots[:, 0, :2] - [0.0, 1.0]).T)
     assert gap.min() >= 0.5 and gap[-1] < 0.6
+    assert trace.meta["bodies"] == body
+
+
+def test_in_a_world_unicycles_give_way_to_people_walking_at_them():
+    # two people crossing a walled floor at the robots: unicycles that stopped whenever
+    # their step failed the people's constraints were walked into (see world_mode)
+    sc = _crossing(1, 0.5)
+    sc = dataclasses.replace(sc, world=Region(boundary=[[-4, -4], [4, -4], [4, 4], [-4, 4]]))
+    trace = simulate(sc, seed=1)
+    assert trace.meta["bodies"] == "unicycle"
+    assert min_target_distance(trace) >= 0.5
 
 
 def test_bad_personal_space_is_an_error():
