@@ -209,7 +209,8 @@ def test_routes_with_the_plain_view_shortcut_equal_the_exact_routes(seed):
     roadmap = Roadmap(region, 0.2)
     rng = np.random.default_rng(seed)
     s = region.sample_free(60, seed=seed, clearance=0.1)  # some nearer the walls than 0.2
-    g = np.concatenate([s[:30] + rng.normal(0, 0.3, (30, 2)), region.sample_free(30, seed=seed + 1)])
+    g = np.concatenate([s[:30] + rng.normal(0, 0.3, (30, 2)),
+                        region.sample_free(30, seed=seed + 1)])
     fast, slow = _both(lambda: roadmap._routes(s, g))
     exact = roadmap._exact_routes(s, g)
     for a, b, c in zip(fast, slow, exact, strict=True):
