@@ -177,7 +177,7 @@ def test_raster_and_plain_view_only_claim_what_shapely_confirms(seed):
     corners = roadmap._edges[:, 0]
     p = np.concatenate([rng.uniform(-1, 13, (400, 2)), corners])
     q = np.concatenate([p[:400] + rng.normal(0, 1.5, (400, 2)), corners[::-1]])
-    sure = roadmap.surely_free(p)
+    sure = roadmap._sight.surely_inside_points(p)
     inside = shapely.intersects_xy(roadmap.space, p[:, 0], p[:, 1])
     assert not (sure & ~inside).any()
     assert sure[:400].sum() > 0.7 * inside[:400].sum()  # it claims most of them
@@ -191,11 +191,12 @@ def test_raster_and_plain_view_only_claim_what_shapely_confirms(seed):
     deep = region.sample_free(50, seed=seed, clearance=0.2 + 2 * region.diameter / 256)
     near = deep + rng.uniform(-0.01, 0.01, deep.shape)
     ok = shapely.intersects_xy(region.eroded(0.2 + region.diameter / 256), near[:, 0], near[:, 1])
-    assert roadmap.surely_free(deep).all()
+    assert roadmap._sight.surely_inside_points(deep).all()
     assert roadmap._sight.plain_view(deep[ok], near[ok]).all()
     before = _kernels.use_kernels(False)
     try:
-        assert not roadmap.surely_free(p).any() and not roadmap._sight.plain_view(p, q).any()
+        assert not roadmap._sight.surely_inside_points(p).any()
+        assert not roadmap._sight.plain_view(p, q).any()
     finally:
         _kernels.use_kernels(before)
 

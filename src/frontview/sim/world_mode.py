@@ -211,11 +211,7 @@ class WorldDriver:
         if not ok.any():
             return goals
         out = goals.copy()
-        rows = np.flatnonzero(ok)
-        # goals surely clear of the walls stay put (nearest_free's answer), without shapely
-        rows = rows[~self.navigator.roadmap.surely_free(goals[rows])]
-        if len(rows):
-            out[rows] = self.world.nearest_free(goals[rows], clearance=self.clearance)
+        out[ok] = self.world.nearest_free(goals[ok], clearance=self.clearance)
         return out
 
     def step(

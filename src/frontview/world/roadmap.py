@@ -156,13 +156,6 @@ class Roadmap:
             out[exact] = ok
         return out
 
-    def surely_free(self, points: FloatArray) -> np.ndarray:
-        """Points ``(N, 2)`` surely in :attr:`space` (more than a rounding margin inside); all
-        False without the compiled kernels. Such points are their own
-        :meth:`Region.nearest_free <frontview.world.Region.nearest_free>` at the clearance.
-        """
-        return self._sight.surely_inside_points(points)
-
     def shortest_path(self, start: Any, goal: Any) -> Path:
         """The shortest path from ``start`` to ``goal`` (each shape (2,)); as ``shortest_paths``."""
         s = as_points(start, "start", 2)
