@@ -19,7 +19,11 @@ Driving (:class:`WorldDriver`)
     step-safety set (a convex set of displacements, safe at every point:
     :func:`frontview.world.step_is_safe`). A unicycle whose step fails the
     check makes an emergency stop instead: it stays where it is, with its
-    speeds set to zero. **What the guarantee assumes**: robots start apart
+    speeds set to zero. Against movers (personal space) a step that is safe from
+    walls and robots but fails the movers' constraints leads to a stop only when
+    standing still leaves the robot farther from them than the step would (people
+    walk on: a stopped robot gets walked into); ``mover_stops`` counts those stops
+    and ``cornered`` the robot-steps where standing still fails them as well. **What the guarantee assumes**: robots start apart
     and clear of walls; an emergency stop takes effect within one step (as
     the motor cut of an empty battery does; the acceleration limits do not
     bound it); every robot's arc turns by less than ``pi`` in a step. An
