@@ -23,7 +23,8 @@ Driving (:class:`WorldDriver`)
     walls and robots but fails the movers' constraints leads to a stop only when
     standing still leaves the robot farther from them than the step would (people
     walk on: a stopped robot gets walked into); ``mover_stops`` counts those stops
-    and ``cornered`` the robot-steps where standing still fails them as well. **What the guarantee assumes**: robots start apart
+    and ``cornered`` the robot-steps where standing still fails them as well.
+    **What the guarantee assumes**: robots start apart
     and clear of walls; an emergency stop takes effect within one step (as
     the motor cut of an empty battery does; the acceleration limits do not
     bound it); every robot's arc turns by less than ``pi`` in a step. An
