@@ -324,3 +324,29 @@ def test_plan_input_validation(robots, targets, kwargs, error, match):
 def test_integer_availability_flags_are_accepted():
     plan = Planner(SPEC).plan([[0.0, 3.0], [9.0, 9.0]], PAIR, available=[0, 1])
     np.testing.assert_array_equal(plan.assignment, [1])
+
+
+def _overlap_by_hand(groups, before, k):
+    return np.array([[float(len({t for t in a if t < k} & set(b))) for b in before]
+                     for a in groups]).reshape(len(groups), len(before))
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(1, 12), st.integers(1, 12), st.integers(0, 2**32 - 1), st.booleans())
+def test_group_overlap_counts_shared_targets(k, k_before, seed, partition):
+    from frontview.scheduling.planner import _overlap
+
+    rng = np.random.default_rng(seed)
+
+    def grouping(n):
+        if partition:  # step 2's output: every target in one group
+            labels = rng.integers(0, max(1, n // 2), n)
+            return tuple(tuple(np.flatnonzero(labels == g).tolist()) for g in np.unique(labels))
+        # any groups, a target possibly in several (the sparse product)
+        return tuple(tuple(sorted(set(rng.integers(0, n, rng.integers(1, 4)).tolist())))
+                     for _ in range(rng.integers(1, 6)))
+
+    groups, before = grouping(k), grouping(k_before)
+    got = _overlap(groups, before, k)
+    np.testing.assert_array_equal(got, _overlap_by_hand(groups, before, k))
+    assert got.dtype == np.float64

@@ -313,3 +313,56 @@ def test_a_wall_hides_targets_from_the_estimators_cameras():
     # robot 1 at (0, 1.5) sees both: its segment to target 0 is at y = 1.5 - x, which is
     # 0.7 > 0.5 at the pillar's far side x = 0.8, so it passes above the pillar
     np.testing.assert_array_equal(spy.calls[0][2], [[False, True], [True, True]])
+
+
+def _sight_cases():
+    """Random worlds, plus cameras on vertices, along edges and outside the free space."""
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "world"))
+    from _world_layouts import random_region
+
+    for seed in range(12):
+        world = random_region(seed)
+        rng = np.random.default_rng(seed)
+        cams = world.sample_free(40, seed=seed)
+        verts = world.edges[:, 0]
+        # vertices and edge midpoints (grazing and collinear segments), and points anywhere
+        lo, hi = verts.min(axis=0), verts.max(axis=0)
+        extra = np.concatenate([verts[:10], world.edges[:10].mean(axis=1),
+                                rng.uniform(lo - 1.0, hi + 1.0, (10, 2))])
+        tgt = np.concatenate([world.sample_free(20, seed=seed + 100), extra])
+        yield world, np.concatenate([cams, extra]), tgt
+
+
+def test_sight_lines_give_the_answers_of_line_of_sight():
+    from frontview.sim.perception_hooks import sight_lines
+    from frontview.world import line_of_sight
+
+    n_blocked = 0
+    for world, cams, tgt in _sight_cases():
+        got = sight_lines(cams, tgt, world)
+        assert got.shape == (len(cams), len(tgt)) and got.dtype == bool
+        want = line_of_sight(cams[:, None], tgt[None], world, method="segments")
+        np.testing.assert_array_equal(got, want)
+        # the viewsheds agree away from contacts (the first 40 cameras and 20 targets are
+        # random free points); on vertices and edges the two methods of line_of_sight differ
+        sheds = line_of_sight(cams[:40, None], tgt[None, :20], world, method="viewshed")
+        np.testing.assert_array_equal(got[:40, :20], sheds)
+        n_blocked += int((~got).sum())
+    assert n_blocked > 0  # the worlds hide something
+
+
+def test_feed_observers_in_a_world_marks_what_line_of_sight_marks():
+    from frontview.sim.perception_hooks import feed_observers
+    from frontview.world import line_of_sight
+
+    world, cams, tgt = next(_sight_cases())
+    spy = SpyEstimator()
+    state = np.column_stack([cams, np.zeros((len(cams), 3))])
+    alive = np.arange(len(cams)) % 3 > 0
+    targets = np.column_stack([tgt, np.zeros(len(tgt))])
+    feed_observers(spy, state, np.zeros(len(cams)), state[:, :3], alive, targets, world)
+    want = alive[:, None] & line_of_sight(cams[:, None], tgt[None], world, method="segments")
+    np.testing.assert_array_equal(spy.calls[0][2], want)

@@ -127,9 +127,7 @@ def incumbents(
     if g == 0 or not previous.groups:
         return out
     k = 1 + max(max(grp) for grp in groups)
-    cur = _indicator(groups, k)
-    prev = _indicator(previous.groups, k)
-    overlap = np.asarray((cur @ prev.T).todense())
+    overlap = _overlap(groups, previous.groups, k)
     if not overlap.any():
         return out
     rows, cols = linear_sum_assignment(overlap, maximize=True)
@@ -139,14 +137,38 @@ def incumbents(
     return out
 
 
-def _indicator(groups: tuple[tuple[int, ...], ...], k: int) -> csr_matrix:
+def _overlap(
+    groups: tuple[tuple[int, ...], ...], before: tuple[tuple[int, ...], ...], k: int
+) -> FloatArray:
+    """Shared targets (indices below ``k``) of each pair of groups, (len(groups), len(before)).
+
+    Step 2 partitions the targets, so a target names one group on each side and
+    the counts are one ``bincount`` of label pairs; groups that share targets
+    take the sparse product of their indicator matrices.
+    """
+    g, h = len(groups), len(before)
+    rows, cols = _members(groups, k)
+    rows_b, cols_b = _members(before, k)
+    cur = np.full(k, -1, dtype=np.int64)
+    prev = np.full(k, -1, dtype=np.int64)
+    cur[cols], prev[cols_b] = rows, rows_b
+    if (np.bincount(cols, minlength=k).max(initial=0) > 1
+            or np.bincount(cols_b, minlength=k).max(initial=0) > 1):
+        a = csr_matrix((np.ones(cols.size), (rows, cols)), shape=(g, k))
+        b = csr_matrix((np.ones(cols_b.size), (rows_b, cols_b)), shape=(h, k))
+        return np.asarray((a @ b.T).todense())
+    both = (cur >= 0) & (prev >= 0)
+    counts = np.bincount(cur[both] * h + prev[both], minlength=g * h)
+    return counts.reshape(g, h).astype(np.float64)
+
+
+def _members(groups: tuple[tuple[int, ...], ...], k: int) -> tuple[IntArray, IntArray]:
+    """Group and target index of every membership with a target index below ``k``."""
     sizes = np.fromiter((len(grp) for grp in groups), dtype=np.int64, count=len(groups))
     cols = np.fromiter((t for grp in groups for t in grp), dtype=np.int64, count=int(sizes.sum()))
     rows = np.repeat(np.arange(len(groups)), sizes)
     keep = cols < k
-    return csr_matrix(
-        (np.ones(int(keep.sum())), (rows[keep], cols[keep])), shape=(len(groups), k)
-    )
+    return rows[keep], cols[keep]
 
 
 @dataclass(frozen=True)
@@ -458,7 +480,11 @@ class _PlacerOracle(Oracle):
 
     def __post_init__(self) -> None:
         assert self.placer is not None  # set by _group_with_placer; not user input
-        batch = self.placer(self.targets[:, None, :], self.spec, unique_rtol=self.unique_rtol)
+        # step 2 never reads a one-target group's uniqueness: the region-aware placer
+        # skips the runner-up search that would settle it
+        extra = {"settle_unique": False} if _takes_unconstrained(self.placer) else {}
+        batch = self.placer(self.targets[:, None, :], self.spec, unique_rtol=self.unique_rtol,
+                            **extra)
         self.singleton_goals = np.asarray(batch.positions, dtype=np.float64)
         self.singleton_scores = np.asarray(batch.scores, dtype=np.float64)
 

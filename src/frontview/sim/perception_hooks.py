@@ -33,7 +33,7 @@ from .._validate import FloatArray
 
 __all__ = [
     "Localizer", "WithFixedObservers", "believed_state", "camera_poses", "feed_observers",
-    "pan_in_belief", "pose_covariance", "reset_state",
+    "pan_in_belief", "pose_covariance", "reset_state", "sight_lines",
 ]
 
 
@@ -108,11 +108,42 @@ def feed_observers(
     true, bel = camera_poses(state, pan, believed)
     visible = np.repeat(np.asarray(alive, dtype=bool)[:, None], targets.shape[0], axis=1)
     if world is not None and targets.shape[0]:
-        from ..world.visibility import line_of_sight
-
-        visible &= np.asarray(line_of_sight(state[:, None, :2], targets[None, :, :2], world),
-                              dtype=bool)
+        visible &= sight_lines(state[:, :2], targets[:, :2], world)
     hook(true, believed=bel, visible=visible)
+
+
+def sight_lines(cameras: FloatArray, targets: FloatArray, world: Any) -> np.ndarray:
+    """Whether each camera ``(M, 2)`` sees each target ``(K, 2)``: shape ``(M, K)``.
+
+    The answers of :func:`frontview.world.line_of_sight` for all pairs (both
+    ends in the free space, no wall edge properly crossed), from the wall
+    edges bucketed once per world (:class:`~frontview.world._geometry.EdgeIndex`,
+    shared with the scoring): each segment meets only the edges of the cells
+    it passes, where a viewshed per target would be rebuilt every step.
+
+    Examples
+    --------
+    >>> from frontview.world import Region
+    >>> room = Region(boundary=[[0, 0], [8, 0], [8, 4], [0, 4]],
+    ...               obstacles=[[[3, 1.5], [5, 1.5], [5, 2.5], [3, 2.5]]])
+    >>> sight_lines(np.array([[1.0, 2.0], [1.0, 1.5]]),
+    ...             np.array([[7.0, 2.0], [7.0, 3.8], [7.0, 1.5], [4.0, 2.0]]), room)
+    array([[False,  True, False, False],
+           [False, False,  True, False]])
+    """
+    import shapely
+
+    from .scoring import _sight_lines
+
+    cams = np.asarray(cameras, dtype=np.float64)
+    tgt = np.asarray(targets, dtype=np.float64)
+    free = world.free_space
+    ok = (shapely.intersects_xy(free, cams[:, 0], cams[:, 1])[:, None]
+          & shapely.intersects_xy(free, tgt[:, 0], tgt[:, 1])[None, :])
+    i, j = np.nonzero(ok)
+    if i.size:
+        ok[i, j] = ~_sight_lines(world).crosses(cams[i], tgt[j])
+    return np.asarray(ok, dtype=bool)
 
 
 def pan_in_belief(pan: FloatArray, state: FloatArray, believed: FloatArray, aims: FloatArray,

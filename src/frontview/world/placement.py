@@ -336,6 +336,7 @@ def _solve_in(
     xtol: float | None,
     method: str = "auto",
     unconstrained: PlacementBatch | None = None,
+    settle_unique: bool = True,
 ) -> dict[str, Any]:
     if not 0 <= unique_rtol < 1:
         raise ParameterError(f"unique_rtol must be in [0, 1), got {unique_rtol!r}")
@@ -347,6 +348,8 @@ def _solve_in(
         raise ParameterError(f"n_starts must be an integer >= 1, got {n_starts!r}")
     if method not in METHODS:
         raise ParameterError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
+    if not isinstance(settle_unique, bool | np.bool_):
+        raise ParameterError(f"settle_unique must be True or False, got {settle_unique!r}")
     h = spec.sigma / 2.0 if spacing is None else float(spacing)
     tol = 1e-7 * spec.d_opt if xtol is None else float(xtol)
     b = tgt.shape[0]
@@ -375,8 +378,12 @@ def _solve_in(
         "shortcut": sure,
     }
     keys = ("positions", "scores", "unique", "runner_up", "n_maxima", "converged", "feasible")
-    for rest, known in ((np.flatnonzero(~sure & ~here), False),
-                        (np.flatnonzero(~sure & here), True)):
+    # a feasible p* is the answer: only its uniqueness needs the runner-up search
+    unsettled = ~sure & here
+    if not settle_unique:
+        out["unique"][unsettled] = False  # not proven
+        unsettled[:] = False
+    for rest, known in ((np.flatnonzero(~sure & ~here), False), (np.flatnonzero(unsettled), True)):
         if not rest.size:
             continue
         sub = tgt[rest], mask[rest]
@@ -642,6 +649,7 @@ def optimal_positions_in(
     xtol: float | None = None,
     method: str = "auto",
     unconstrained: PlacementBatch | None = None,
+    settle_unique: bool = True,
 ) -> PlacementBatch:
     """Place one camera for each of B target groups, inside the region and in view of its group.
 
@@ -674,6 +682,11 @@ def optimal_positions_in(
         The groups' open-plane placements (:func:`frontview.optimal_positions`
         with the same ``unique_rtol``), if the caller has them; default:
         computed here.
+    settle_unique : bool, optional
+        False when the caller ignores ``unique`` (the planner's one-target
+        groups): a group whose open-plane optimum is feasible takes it without
+        the search for a runner-up, and ``unique`` is True only where the
+        shortcut proved it. Positions and scores are those of the default.
 
     Returns
     -------
@@ -701,7 +714,7 @@ def optimal_positions_in(
     out = _solve_in(
         world, tgt, m, spec, clearance=clearance, unique_rtol=unique_rtol,
         spacing=spacing, n_starts=n_starts, xtol=xtol, method=method,
-        unconstrained=unconstrained,
+        unconstrained=unconstrained, settle_unique=settle_unique,
     )
     return PlacementBatch(
         positions=out["positions"],
