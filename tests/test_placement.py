@@ -202,3 +202,91 @@ def test_scalar_and_vectorised_ascents_agree(targets):
     assert scalar.unique == vector.unique
     if scalar.unique and scalar.score > 1e-6:
         np.testing.assert_allclose(scalar.position, vector.position, atol=1e-6)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(st.lists(st.tuples(near, near, angle), min_size=3, max_size=3),
+                min_size=1, max_size=6),
+       st.integers(1, 3), st.booleans())
+def test_compiled_ascent_places_as_optimal_positions(groups, size, padded):
+    # the world planner's open-plane optima: one compiled call, the same placements
+    pytest.importorskip("numba")  # optional: the compiled ascent
+    from frontview.placement import _optimal_positions_compiled
+
+    tg = np.array(groups)[:, :size]
+    mask = None
+    if padded and size > 1:
+        mask = np.ones(tg.shape[:2], dtype=bool)
+        mask[::2, -1] = False
+    got = _optimal_positions_compiled(tg, SPEC, mask=mask)
+    want = optimal_positions(tg, SPEC, mask=mask)
+    np.testing.assert_allclose(got.scores, want.scores, rtol=1e-9, atol=1e-15)
+    clear = np.abs(want.runner_up_scores - 0.95 * want.scores) > 1e-6  # no tie at the margin
+    np.testing.assert_array_equal(got.unique[clear], want.unique[clear])
+    single = want.unique & (want.scores > 1e-6)
+    np.testing.assert_allclose(got.positions[single], want.positions[single], atol=1e-6)
+
+
+def test_compiled_climb_is_the_scalar_climb():
+    pytest.importorskip("numba")  # optional: the compiled ascent
+    from frontview._newton_compiled import climb_groups
+    from frontview._newton_scalar import climb_all
+    from frontview.placement import _MAX_ITER, _complex_targets, _seeds
+
+    rng = np.random.default_rng(7)
+    tg = np.concatenate([rng.uniform(0, 3, (30, 3, 2)), rng.uniform(-math.pi, math.pi, (30, 3, 1))],
+                        axis=-1)
+    mask = np.ones((30, 3), dtype=bool)
+    mask[::3, 2] = False
+    tz, f = _complex_targets(tg, SPEC)
+    seeds, valid = _seeds(tz, f, mask, SPEC, 1024)
+    z, lam, done, _, _ = climb_groups(seeds, valid, tz, f, mask, SPEC.d_opt, SPEC.sigma, 1e-8,
+                                      _MAX_ITER)
+    for b in range(30):
+        real = [(complex(a), complex(c)) for a, c, m in zip(tz[b], f[b], mask[b], strict=True) if m]
+        pts, eig, ok, _, _ = climb_all(seeds[b].tolist(), valid[b].tolist(), real,
+                                       d_opt=SPEC.d_opt, sigma=SPEC.sigma, xtol=1e-8,
+                                       max_iter=_MAX_ITER)
+        np.testing.assert_allclose(z[b], pts, atol=1e-9)
+        np.testing.assert_array_equal(done[b], ok)
+        np.testing.assert_array_equal(np.isinf(lam[b]), np.isinf(eig))
+
+
+def test_compiled_ascent_without_the_kernels_is_optimal_positions():
+    from frontview.placement import _optimal_positions_compiled
+    from frontview.world import _kernels
+
+    rng = np.random.default_rng(1)
+    tg = np.concatenate([rng.uniform(0, 3, (5, 2, 2)), rng.uniform(-math.pi, math.pi, (5, 2, 1))],
+                        axis=-1)
+    before = _kernels.use_kernels(False)
+    try:
+        got = _optimal_positions_compiled(tg, SPEC)
+    finally:
+        _kernels.use_kernels(before)
+    want = optimal_positions(tg, SPEC)
+    np.testing.assert_array_equal(got.positions, want.positions)
+    np.testing.assert_array_equal(got.unique, want.unique)
+    from frontview.errors import ParameterError
+
+    with pytest.raises(ParameterError, match="unique_rtol"):
+        _optimal_positions_compiled(tg, SPEC, unique_rtol=1.5)
+
+
+def test_compiled_climb_stops_a_seed_on_a_target_as_the_scalar_climb_does():
+    # on a target the Newton system is singular (climb_all's ZeroDivisionError): the seed stays
+    pytest.importorskip("numba")
+    from frontview._newton_compiled import climb_groups
+    from frontview._newton_scalar import climb_all
+
+    facing = complex(math.cos(0.3), math.sin(0.3))
+    seeds = np.array([[2.0 + 0j, 0j, 1.0 + 1.0j]])
+    z, lam, done, _, _ = climb_groups(seeds, np.ones((1, 3), dtype=bool), np.array([[0j, 2 + 0j]]),
+                                      np.array([[1 + 0j, facing]]), np.ones((1, 2), dtype=bool),
+                                      2.0, 0.4, 1e-8, 60)
+    pts, eig, ok, _, _ = climb_all(seeds[0].tolist(), [True] * 3, [(0j, 1 + 0j), (2 + 0j, facing)],
+                                   d_opt=2.0, sigma=0.4, xtol=1e-8, max_iter=60)
+    np.testing.assert_array_equal(z[0, :2], seeds[0, :2])
+    np.testing.assert_allclose(z[0], pts, atol=1e-12)
+    np.testing.assert_allclose(lam[0], eig, rtol=1e-12)
+    assert done.all() and all(ok)

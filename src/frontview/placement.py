@@ -464,7 +464,8 @@ def _collapse(
 
 
 def _solve(
-    tgt: FloatArray, mask: np.ndarray, spec: ViewSpec, unique_rtol: float, xtol: float
+    tgt: FloatArray, mask: np.ndarray, spec: ViewSpec, unique_rtol: float, xtol: float,
+    *, compiled: bool = False,
 ) -> dict[str, Any]:
     """Place B groups: merge coincident targets, bound the seeds, climb in chunks of rows."""
     b, k = mask.shape
@@ -480,10 +481,11 @@ def _solve(
     per_chunk = max(1, min(WORK_BUDGET // (s * max(u, k)), (16 * WORK_BUDGET) // (s * s)))
     if per_chunk >= b:
         return _solve_rows(tgt, mask, climb_tgt, climb_mask, weights, spec, unique_rtol, xtol,
-                           max_seeds)
+                           max_seeds, compiled=compiled)
     parts = [
         _solve_rows(tgt[c], mask[c], climb_tgt[c], climb_mask[c],
-                    None if weights is None else weights[c], spec, unique_rtol, xtol, max_seeds)
+                    None if weights is None else weights[c], spec, unique_rtol, xtol, max_seeds,
+                    compiled=compiled)
         for c in (slice(a, a + per_chunk) for a in range(0, b, per_chunk))
     ]
     out = {key: np.concatenate([p[key] for p in parts]) for key in parts[0]
@@ -496,12 +498,19 @@ def _solve(
 def _solve_rows(
     tgt: FloatArray, mask: np.ndarray, climb_tgt: FloatArray, climb_mask: np.ndarray,
     weights: FloatArray | None, spec: ViewSpec, unique_rtol: float, xtol: float,
-    max_seeds: int,
+    max_seeds: int, *, compiled: bool = False,
 ) -> dict[str, Any]:
     """Seeds and climb on ``climb_tgt`` (merged coincident targets), scores on ``tgt``."""
     ctz, cf = _complex_targets(climb_tgt, spec)
     seeds, valid = _seeds(ctz, cf, climb_mask, spec, max_seeds)
-    if weights is None and tgt.shape[0] == 1 and seeds.shape[1] * tgt.shape[1] <= SCALAR_MAX_PAIRS:
+    if compiled and weights is None:
+        climb = _compiled_climber()
+        z, lam_max, done, nit, nfev = climb(
+            np.ascontiguousarray(seeds), np.ascontiguousarray(valid), np.ascontiguousarray(ctz),
+            np.ascontiguousarray(cf), np.ascontiguousarray(climb_mask), float(spec.d_opt),
+            float(spec.sigma), float(xtol), _MAX_ITER)
+    elif (weights is None and tgt.shape[0] == 1
+          and seeds.shape[1] * tgt.shape[1] <= SCALAR_MAX_PAIRS):
         pts, lam, ok, nit, nfev = climb_all(
             seeds[0].tolist(), valid[0].tolist(),
             [(complex(a), complex(b)) for a, b, m in zip(ctz[0], cf[0], mask[0], strict=True)
@@ -608,10 +617,17 @@ def optimal_positions(
     array([[0.5    , 1.93919],
            [7.     , 5.     ]])
     """
+    return _optimal_positions(targets, spec, mask, unique_rtol, xtol, compiled=False)
+
+
+def _optimal_positions(
+    targets: Any, spec: ViewSpec, mask: Any, unique_rtol: float, xtol: float, *, compiled: bool
+) -> PlacementBatch:
+    """:func:`optimal_positions`; ``compiled``: the ascent of :func:`_compiled_climber`."""
     if not 0 <= unique_rtol < 1:
         raise ParameterError(f"unique_rtol must be in [0, 1), got {unique_rtol!r}")
     tgt, m = _as_groups(targets, mask)
-    out = _solve(tgt, m, spec, unique_rtol, xtol)
+    out = _solve(tgt, m, spec, unique_rtol, xtol, compiled=compiled)
     if spec.max_range is not None and spec.max_range < spec.d_opt:
         # the Newton ascent does not see max_range: one-target groups take the closed form
         one = np.flatnonzero(m.sum(axis=1) == 1)
@@ -627,6 +643,38 @@ def optimal_positions(
         n_iterations=out["nit"],
         converged=out["converged"],
     )
+
+
+def _optimal_positions_compiled(
+    targets: Any, spec: ViewSpec, *, mask: Any = None, unique_rtol: float = UNIQUE_RTOL,
+    xtol: float = 1e-8,
+) -> PlacementBatch:
+    """:func:`optimal_positions` with each group climbed by the compiled scalar twin.
+
+    The region-aware planner's open-plane optima (many groups of two or three
+    targets): each group climbs as one small group does on Python scalars
+    (:func:`~frontview._newton_scalar.climb_all`), all of them in one compiled
+    call. The same placements as :func:`optimal_positions` up to rounding; the
+    numpy ascent where numba is missing or turned off (see
+    :func:`_compiled_climber`), and for groups with coincident targets.
+    """
+    return _optimal_positions(targets, spec, mask, unique_rtol, xtol,
+                              compiled=_compiled_climber() is not None)
+
+
+def _compiled_climber() -> Any:
+    """:func:`frontview._newton_compiled.climb_groups`, or None without the compiled kernels.
+
+    It follows the world's kernel switch (:func:`frontview.world._kernels.load`:
+    numba installed, ``FRONTVIEW_NUMBA`` not 0, :func:`~frontview.world._kernels.use_kernels`).
+    """
+    from .world import _kernels
+
+    if _kernels.load() is None:
+        return None
+    from ._newton_compiled import climb_groups
+
+    return climb_groups
 
 
 GRID_BUDGET = 1 << 23

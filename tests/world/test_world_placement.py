@@ -19,7 +19,7 @@ from frontview import (
     optimal_position,
     optimal_positions,
 )
-from frontview.errors import InputShapeError
+from frontview.errors import InputShapeError, ParameterError
 from frontview.world.placement import optimal_position_in, optimal_positions_in
 from frontview.world.region import Region
 
@@ -324,3 +324,34 @@ def test_shortcut_with_a_short_range_or_a_facing_offset(spec):
     assert auto.unique.tolist() == [True, True]
     if spec.max_range is None:
         assert full.unique.tolist() == [True, True]
+
+
+@pytest.mark.parametrize("size", [1, 2])
+def test_without_settling_uniqueness_the_placements_are_the_same(size):
+    # the planner's one-target groups: a feasible open-plane optimum is taken as it is
+    n_skipped = 0
+    for seed in range(8):
+        region = random_region(seed)
+        rng = np.random.default_rng(seed)
+        centre = region.sample_free(40, seed=seed)
+        spread = rng.normal(0.0, 0.8, (40, size, 2)) * (np.arange(size) > 0)[:, None]
+        pts = centre[:, None, :] + spread
+        ok = np.asarray(region.is_free(pts.reshape(-1, 2))).reshape(40, size).all(axis=1)
+        tg = np.concatenate([pts[ok], rng.uniform(-math.pi, math.pi, (int(ok.sum()), size, 1))],
+                            axis=-1)
+        full = optimal_positions_in(region, tg, SPEC, clearance=0.1)
+        fast = optimal_positions_in(region, tg, SPEC, clearance=0.1, settle_unique=False)
+        np.testing.assert_allclose(fast.scores, full.scores, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(fast.positions, full.positions, atol=1e-6)
+        assert not (fast.unique & ~full.unique).any()  # unique only where proven
+        # p* feasible but its uniqueness unsettled: kept without a search
+        kept = ~fast.extra["shortcut"] & (fast.positions == fast.extra["unconstrained"]).all(-1)
+        assert not fast.unique[kept].any()
+        n_skipped += int(kept.sum())
+    assert n_skipped > 0  # some groups left the search out
+
+
+def test_settle_unique_must_be_a_flag():
+    with pytest.raises(ParameterError, match="settle_unique"):
+        optimal_positions_in(Region(boundary=[[0, 0], [4, 0], [4, 4], [0, 4]]),
+                             [[[2.0, 2.0, 0.0]]], SPEC, settle_unique="no")

@@ -36,7 +36,7 @@ from scipy.sparse.csgraph import connected_components
 from .._validate import FloatArray, as_points
 from ..errors import InputShapeError, PlanningError, UnknownNameError
 from ..evaluation import ViewSpec
-from ..placement import UNIQUE_RTOL, PlacementBatch, optimal_positions
+from ..placement import UNIQUE_RTOL, PlacementBatch, _optimal_positions_compiled, optimal_positions
 from ._exact import EXACT_MAX, solve_blocks
 from ._merge import merge_groups
 from ._oracle import BoolArray, IntArray, Oracle, PairTable
@@ -507,7 +507,7 @@ class _PlacerOracle(Oracle):
         for size in np.unique(sizes):
             rows = np.flatnonzero(sizes == size)
             groups = self.targets[packed[rows, :size]]
-            free = optimal_positions(groups, self.spec, unique_rtol=self.unique_rtol)
+            free = _open_plane(self.placer)(groups, self.spec, unique_rtol=self.unique_rtol)
             pos[rows], score[rows], unique[rows] = free.positions, free.scores, free.unique
             hope = free.scores >= self.threshold
             if hope.any():
@@ -528,6 +528,12 @@ def _takes_unconstrained(placer: Placer) -> bool:
     # without importing the world modules (shapely) into open-plane planning
     module = sys.modules.get("frontview.world.placement")
     return module is not None and func is getattr(module, "optimal_positions_in", None)
+
+
+def _open_plane(placer: Placer) -> Callable[..., PlacementBatch]:
+    """The open-plane optima behind ``placer``: for the region-aware search, the compiled
+    climb (many small groups per call; same placements up to rounding), else numpy's."""
+    return _optimal_positions_compiled if _takes_unconstrained(placer) else optimal_positions
 
 
 def _rows_of(batch: PlacementBatch, keep: BoolArray) -> PlacementBatch:
