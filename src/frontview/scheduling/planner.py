@@ -16,6 +16,10 @@ another function with the signature of :func:`frontview.optimal_positions`,
 e.g. the region-aware :func:`frontview.world.optimal_positions_in`: every
 placement the grouping makes, singletons included, then comes from it, so the
 groups, their goals, scores and uniqueness all follow the constrained search.
+With that search the open-plane optima it starts from come from one compiled
+climb per batch (:func:`frontview.placement._optimal_positions_compiled`), and
+one-target groups skip the runner-up search (step 2 never reads their
+uniqueness).
 """
 
 from __future__ import annotations
