@@ -16,6 +16,10 @@ another function with the signature of :func:`frontview.optimal_positions`,
 e.g. the region-aware :func:`frontview.world.optimal_positions_in`: every
 placement the grouping makes, singletons included, then comes from it, so the
 groups, their goals, scores and uniqueness all follow the constrained search.
+With that search the open-plane optima it starts from come from one compiled
+climb per batch (:func:`frontview.placement._optimal_positions_compiled`), and
+one-target groups skip the runner-up search (step 2 never reads their
+uniqueness).
 """
 
 from __future__ import annotations
@@ -36,7 +40,7 @@ from scipy.sparse.csgraph import connected_components
 from .._validate import FloatArray, as_points
 from ..errors import InputShapeError, PlanningError, UnknownNameError
 from ..evaluation import ViewSpec
-from ..placement import UNIQUE_RTOL, PlacementBatch, optimal_positions
+from ..placement import UNIQUE_RTOL, PlacementBatch, _optimal_positions_compiled, optimal_positions
 from ._exact import EXACT_MAX, solve_blocks
 from ._merge import merge_groups
 from ._oracle import BoolArray, IntArray, Oracle, PairTable
@@ -127,9 +131,7 @@ def incumbents(
     if g == 0 or not previous.groups:
         return out
     k = 1 + max(max(grp) for grp in groups)
-    cur = _indicator(groups, k)
-    prev = _indicator(previous.groups, k)
-    overlap = np.asarray((cur @ prev.T).todense())
+    overlap = _overlap(groups, previous.groups, k)
     if not overlap.any():
         return out
     rows, cols = linear_sum_assignment(overlap, maximize=True)
@@ -139,14 +141,38 @@ def incumbents(
     return out
 
 
-def _indicator(groups: tuple[tuple[int, ...], ...], k: int) -> csr_matrix:
+def _overlap(
+    groups: tuple[tuple[int, ...], ...], before: tuple[tuple[int, ...], ...], k: int
+) -> FloatArray:
+    """Shared targets (indices below ``k``) of each pair of groups, (len(groups), len(before)).
+
+    Step 2 partitions the targets, so a target names one group on each side and
+    the counts are one ``bincount`` of label pairs; groups that share targets
+    take the sparse product of their indicator matrices.
+    """
+    g, h = len(groups), len(before)
+    rows, cols = _members(groups, k)
+    rows_b, cols_b = _members(before, k)
+    cur = np.full(k, -1, dtype=np.int64)
+    prev = np.full(k, -1, dtype=np.int64)
+    cur[cols], prev[cols_b] = rows, rows_b
+    if (np.bincount(cols, minlength=k).max(initial=0) > 1
+            or np.bincount(cols_b, minlength=k).max(initial=0) > 1):
+        a = csr_matrix((np.ones(cols.size), (rows, cols)), shape=(g, k))
+        b = csr_matrix((np.ones(cols_b.size), (rows_b, cols_b)), shape=(h, k))
+        return np.asarray((a @ b.T).todense())
+    both = (cur >= 0) & (prev >= 0)
+    counts = np.bincount(cur[both] * h + prev[both], minlength=g * h)
+    return counts.reshape(g, h).astype(np.float64)
+
+
+def _members(groups: tuple[tuple[int, ...], ...], k: int) -> tuple[IntArray, IntArray]:
+    """Group and target index of every membership with a target index below ``k``."""
     sizes = np.fromiter((len(grp) for grp in groups), dtype=np.int64, count=len(groups))
     cols = np.fromiter((t for grp in groups for t in grp), dtype=np.int64, count=int(sizes.sum()))
     rows = np.repeat(np.arange(len(groups)), sizes)
     keep = cols < k
-    return csr_matrix(
-        (np.ones(int(keep.sum())), (rows[keep], cols[keep])), shape=(len(groups), k)
-    )
+    return rows[keep], cols[keep]
 
 
 @dataclass(frozen=True)
@@ -458,7 +484,11 @@ class _PlacerOracle(Oracle):
 
     def __post_init__(self) -> None:
         assert self.placer is not None  # set by _group_with_placer; not user input
-        batch = self.placer(self.targets[:, None, :], self.spec, unique_rtol=self.unique_rtol)
+        # step 2 never reads a one-target group's uniqueness: the region-aware placer
+        # skips the runner-up search that would settle it
+        extra = {"settle_unique": False} if _takes_unconstrained(self.placer) else {}
+        batch = self.placer(self.targets[:, None, :], self.spec, unique_rtol=self.unique_rtol,
+                            **extra)
         self.singleton_goals = np.asarray(batch.positions, dtype=np.float64)
         self.singleton_scores = np.asarray(batch.scores, dtype=np.float64)
 
@@ -481,7 +511,7 @@ class _PlacerOracle(Oracle):
         for size in np.unique(sizes):
             rows = np.flatnonzero(sizes == size)
             groups = self.targets[packed[rows, :size]]
-            free = optimal_positions(groups, self.spec, unique_rtol=self.unique_rtol)
+            free = _open_plane(self.placer)(groups, self.spec, unique_rtol=self.unique_rtol)
             pos[rows], score[rows], unique[rows] = free.positions, free.scores, free.unique
             hope = free.scores >= self.threshold
             if hope.any():
@@ -502,6 +532,12 @@ def _takes_unconstrained(placer: Placer) -> bool:
     # without importing the world modules (shapely) into open-plane planning
     module = sys.modules.get("frontview.world.placement")
     return module is not None and func is getattr(module, "optimal_positions_in", None)
+
+
+def _open_plane(placer: Placer) -> Callable[..., PlacementBatch]:
+    """The open-plane optima behind ``placer``: for the region-aware search, the compiled
+    climb (many small groups per call; same placements up to rounding), else numpy's."""
+    return _optimal_positions_compiled if _takes_unconstrained(placer) else optimal_positions
 
 
 def _rows_of(batch: PlacementBatch, keep: BoolArray) -> PlacementBatch:
