@@ -12,24 +12,11 @@ the open-plane planner keeps the numpy ascent. Imported only after numba
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
-from typing import Any
 
 import numpy as np
 
 from . import _newton_scalar
-
-
-def _plain(*args: Any, **kwargs: Any) -> Callable[[Any], Any]:
-    return lambda fn: fn
-
-
-try:
-    import numba
-
-    njit: Any = numba.njit
-except ImportError:  # imported without numba (doctest collection): plain Python functions
-    njit = _plain
+from ._jit import njit
 
 # the scalar module's own objective and per-seed climb, compiled (one iteration, one place)
 _objective = njit(cache=True, error_model="numpy")(_newton_scalar._objective)

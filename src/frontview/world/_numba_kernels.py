@@ -16,22 +16,10 @@ candidates of :func:`~frontview.world.avoidance._least_violation`, as numpy does
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
-from typing import Any
 
 import numpy as np
 
-
-def _plain(*args: Any, **kwargs: Any) -> Callable[[Any], Any]:
-    return lambda fn: fn
-
-
-try:
-    import numba
-
-    njit: Any = numba.njit
-except ImportError:  # imported without numba (doctest collection): plain Python functions
-    njit = _plain
+from .._jit import njit
 
 _TINY = 1e-300
 
