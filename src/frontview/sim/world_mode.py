@@ -68,6 +68,7 @@ from ..world.avoidance import step_is_safe
 from ..world.navigation import NavigationParams, Navigator
 from ..world.occupancy import OccupancyMap
 from ..world.region import Region
+from .keep_clear import arc_hull
 from .team import Team
 
 __all__ = ["WorldDriver", "default_navigation"]
@@ -298,7 +299,8 @@ class WorldDriver:
     ) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Robots ``check`` whose step leaves their step-safety set stay put, speeds zero."""
         p = state[:, :2]
-        points, dtheta = _arc_points(state, out)
+        points = arc_hull(state, out)
+        dtheta = np.remainder(out[:, 2] - state[:, 2] + math.pi, _TWO_PI) - math.pi
         safe = step_is_safe(p, points, self.params.radius, self.vmax, self.world, dt=dt)
         stop = check & (~safe | (np.abs(dtheta) >= math.pi))
         if movers is not None and len(movers[0]):
@@ -327,21 +329,6 @@ class WorldDriver:
         out[stop, :3] = state[stop, :3]
         out[stop, 3:] = 0.0
         return out, np.where(stop, 0.0, moved), np.where(stop, 0.0, turned)
-
-
-def _arc_points(state: FloatArray, out: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Each step's end and the apex of its arc's end tangents ``(M, 2, 2)``, and its turn."""
-    p = state[:, :2]
-    chord = out[:, :2] - p
-    # the apex: along the start heading, half the chord length over the cosine of half
-    # the turn
-    dtheta = np.remainder(out[:, 2] - state[:, 2] + math.pi, _TWO_PI) - math.pi
-    half = 0.5 * np.hypot(chord[:, 0], chord[:, 1])
-    reach = half / np.maximum(np.cos(0.5 * dtheta), 1e-12)
-    ahead = np.column_stack([np.cos(state[:, 2]), np.sin(state[:, 2])])
-    reach = np.where(np.einsum("ij,ij->i", chord, ahead) < 0.0, -reach, reach)  # reversing
-    apex = p + reach[:, None] * ahead
-    return np.stack([out[:, :2], apex], axis=1), dtheta
 
 
 def _gap(points: FloatArray, centres: FloatArray) -> FloatArray:
