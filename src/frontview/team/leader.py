@@ -35,7 +35,6 @@ from ..scheduling import Plan
 from ..sim.goal_motion import goal_velocities
 from ..sim.world_mode import WorldDriver, default_navigation
 from .faults import FaultPlan
-from .keys import TeamKeys
 from .logs import NodeLog
 from .messages import (
     Battery,
@@ -48,7 +47,7 @@ from .messages import (
     TargetEstimates,
 )
 from .options import TeamOptions
-from .runtime import NodeRuntime
+from .runtime import NodeRuntime, ScenarioNode
 from .transport import Transport
 
 __all__ = ["LeaderNode", "PlanningCore", "goal_velocities"]
@@ -230,7 +229,7 @@ def priority_of(sender: str, succession: tuple[int, ...]) -> int:
     return 1 + succession.index(r) if r in succession else 10**6
 
 
-class LeaderNode(NodeRuntime):
+class LeaderNode(ScenarioNode):
     """The dedicated leader process: plans every ``dT``, publishes plans and heartbeats.
 
     Parameters
@@ -245,11 +244,8 @@ class LeaderNode(NodeRuntime):
     def __init__(self, scenario: Scenario, transport: Transport, *,
                  options: TeamOptions | None = None, faults: FaultPlan | None = None,
                  log: NodeLog | None = None) -> None:
-        self.options = options or TeamOptions()
-        keys = TeamKeys(self.options.team or scenario.name)
-        super().__init__("leader", transport, keys, dt=scenario.sim.dt,
-                         realtime=self.options.realtime, faults=faults)
-        self.scenario, self.log = scenario, log
+        super().__init__("leader", scenario, transport, options=options, faults=faults, log=log)
+        keys = self.keys
         self.core = PlanningCore(scenario, robot_timeout=self.options.robot_timeout,
                                  lockstep=not self.options.realtime)
         self.role = LeaderRole(0, leading=True)

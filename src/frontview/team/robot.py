@@ -45,7 +45,6 @@ from ..sim.perception_hooks import believed_state
 from ..sim.team import Team
 from ..sim.world_mode import WorldDriver, default_navigation
 from .faults import FaultPlan
-from .keys import TeamKeys
 from .leader import LeaderRole, PlanningCore, priority_of, wait_for_inputs
 from .logs import NodeLog
 from .messages import (
@@ -60,7 +59,7 @@ from .messages import (
     Sense,
 )
 from .options import TeamOptions
-from .runtime import NodeRuntime
+from .runtime import ScenarioNode
 from .transport import Transport
 
 __all__ = ["BodyDriver", "RobotNode", "SimulatedBody"]
@@ -229,7 +228,7 @@ class SimulatedBody:
                 self.driver.hold[g.robot] = g.hold
 
 
-class RobotNode(NodeRuntime):
+class RobotNode(ScenarioNode):
     """Robot ``robot`` of ``scenario`` as a node of the team (see the module docstring).
 
     A robot that knows it missed a plan asks the leaders for it (a query on
@@ -253,11 +252,10 @@ class RobotNode(NodeRuntime):
     def __init__(self, scenario: Scenario, robot: int, transport: Transport, *,
                  options: TeamOptions | None = None, faults: FaultPlan | None = None,
                  log: NodeLog | None = None, body: BodyDriver | None = None) -> None:
-        self.options = options or TeamOptions()
-        keys = TeamKeys(self.options.team or scenario.name)
-        super().__init__(f"robot/{robot}", transport, keys, dt=scenario.sim.dt,
-                         realtime=self.options.realtime, faults=faults)
-        self.scenario, self.robot, self.log = scenario, int(robot), log
+        super().__init__(f"robot/{robot}", scenario, transport, options=options, faults=faults,
+                         log=log)
+        keys = self.keys
+        self.robot = int(robot)
         self.body: Any = SimulatedBody(scenario, robot) if body is None else body
         m = len(scenario.robots)
         self.succession = self.options.succession(m)

@@ -22,15 +22,20 @@ import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TypeVar
+from typing import TYPE_CHECKING, TypeVar
 
 from ..errors import ParameterError
 from .faults import DROP, FaultPlan
 from .keys import TeamKeys
 from .messages import Message, decode, encode
+from .options import TeamOptions
 from .transport import Transport
 
-__all__ = ["NodeRuntime", "NodeStats"]
+if TYPE_CHECKING:
+    from ..scenario.schema import Scenario
+    from .logs import NodeLog
+
+__all__ = ["NodeRuntime", "NodeStats", "ScenarioNode"]
 
 M = TypeVar("M", bound=Message)
 
@@ -295,3 +300,19 @@ class NodeRuntime:
         self.stopped.set()
         self.transport.close()
 
+
+class ScenarioNode(NodeRuntime):
+    """A node of a team run on ``scenario``: its options, the team's keys, the run's ``dt``.
+
+    The shared start of the leader, robot and world nodes: ``options`` (default
+    :class:`TeamOptions`), keys of the team ``options.team`` (default the
+    scenario's name), and the scenario and log kept on the node.
+    """
+
+    def __init__(self, name: str, scenario: Scenario, transport: Transport, *,
+                 options: TeamOptions | None = None, faults: FaultPlan | None = None,
+                 log: NodeLog | None = None) -> None:
+        self.options = options or TeamOptions()
+        super().__init__(name, transport, TeamKeys(self.options.team or scenario.name),
+                         dt=scenario.sim.dt, realtime=self.options.realtime, faults=faults)
+        self.scenario, self.log = scenario, log

@@ -35,7 +35,6 @@ from ..scenario.schema import Scenario
 from ..sim.paths import sample_target_paths
 from ..sim.perception_hooks import feed_observers, reset_state
 from .faults import FaultPlan
-from .keys import TeamKeys
 from .logs import NodeLog
 from .messages import (
     Clock,
@@ -49,7 +48,7 @@ from .messages import (
     TargetEstimates,
 )
 from .options import TeamOptions
-from .runtime import NodeRuntime
+from .runtime import ScenarioNode
 from .transport import Transport
 
 __all__ = ["TargetPaths", "WorldNode", "target_paths"]
@@ -96,7 +95,7 @@ def target_paths(scenario: Scenario, seed: Seed) -> TargetPaths:
     return TargetPaths(times, poses, ~np.isnan(poses[..., 0]), estimate_rng, localize_rng)
 
 
-class WorldNode(NodeRuntime):
+class WorldNode(ScenarioNode):
     """The world simulator of a team run (see the module docstring).
 
     Parameters
@@ -112,11 +111,8 @@ class WorldNode(NodeRuntime):
     def __init__(self, scenario: Scenario, transport: Transport, *,
                  options: TeamOptions | None = None, faults: FaultPlan | None = None,
                  log: NodeLog | None = None) -> None:
-        self.options = options or TeamOptions()
-        keys = TeamKeys(self.options.team or scenario.name)
-        super().__init__("world", transport, keys, dt=scenario.sim.dt,
-                         realtime=self.options.realtime, faults=faults)
-        self.scenario, self.log = scenario, log
+        super().__init__("world", scenario, transport, options=options, faults=faults, log=log)
+        keys = self.keys
         seed = self.options.seed if self.options.seed is not None else scenario.seed
         self.paths = target_paths(scenario, seed)
         sim = build_simulation(scenario)  # only for its estimator and localizer objects
