@@ -94,7 +94,7 @@ from ..errors import PlanningError
 from ..scheduling import Plan, Planner
 from ..scheduling.assignment import ASSIGNMENT_RULES, make_assignment_rule
 from ..scheduling.grouping import as_targets
-from ..scheduling.memory import PREDICT_MODES
+from ..scheduling.memory import check_memory_fields
 from .context import PolicyContext
 from .registry import register_policy
 
@@ -279,23 +279,10 @@ def _check_memory(options: PaperOptions) -> None:
     def number(v: Any) -> bool:
         return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
 
-    gh, r = options.group_hysteresis, options.reserve
-    if gh is not None and not (number(gh) and 0.0 <= gh < 1.0):
-        raise PlanningError(f"PaperOptions.group_hysteresis must be in [0, 1) or null, got {gh!r}")
-    gp = options.group_patience
-    if not isinstance(gp, int) or isinstance(gp, bool) or gp < 1:
-        raise PlanningError(f"PaperOptions.group_patience must be an int >= 1, got {gp!r}")
-    if r is not None and not (number(r) and 0.0 < r <= 1.0):
-        raise PlanningError(f"PaperOptions.reserve must be in (0, 1] or null, got {r!r}")
-    for name in ("lead_max", "reserve_distance", "hysteresis_distance"):
-        v = getattr(options, name)
-        if not number(v) or v < 0:
-            raise PlanningError(f"PaperOptions.{name} must be >= 0, got {v!r}")
-    if options.predict not in PREDICT_MODES:
-        raise PlanningError(f"PaperOptions.predict must be one of {', '.join(PREDICT_MODES)}, "
-                            f"got {options.predict!r}")
-    if not isinstance(options.sleep, bool):
-        raise PlanningError(f"PaperOptions.sleep must be true or false, got {options.sleep!r}")
+    check_memory_fields(options, "PaperOptions", "null")
+    v = options.hysteresis_distance
+    if not number(v) or v < 0:
+        raise PlanningError(f"PaperOptions.hysteresis_distance must be >= 0, got {v!r}")
     fs = options.facing_slack
     if fs is not None and not (number(fs) and 0.0 <= fs <= 0.5 * math.pi):
         raise PlanningError(f"PaperOptions.facing_slack must be in [0, pi/2] or null, got {fs!r}")

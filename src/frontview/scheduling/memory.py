@@ -31,7 +31,8 @@ from .assignment.greedy import greedy_match
 from .grouping import Grouping
 from .stable import place_groups
 
-__all__ = ["PREDICT_MODES", "TieredRule", "check_memory_options", "predicted_goals"]
+__all__ = ["PREDICT_MODES", "TieredRule", "check_memory_fields", "check_memory_options",
+           "predicted_goals"]
 
 PREDICT_MODES = ("off", "all", "arrivals")
 """Which served groups :func:`predicted_goals` places ahead (see :class:`Planner`)."""
@@ -82,30 +83,41 @@ def _tiers(energy: FloatArray, capacity: Any, m: int, reserve: float) -> FloatAr
     return np.floor(np.clip(energy / cap, 0.0, 1.0) / reserve)
 
 
+def _number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def check_memory_fields(obj: Any, owner: str, none: str) -> None:
+    """Validate the memory options ``obj`` shares with the planner: grouping hysteresis and
+    patience, prediction, sleep and reserve; messages name ``<owner>.<field>``, and ``none``
+    is how the owner's users write no value (``None`` in Python, ``null`` in a file)."""
+    gh = obj.group_hysteresis
+    if gh is not None and not (_number(gh) and 0.0 <= gh < 1.0):
+        raise PlanningError(f"{owner}.group_hysteresis must be in [0, 1) or {none}, got {gh!r}")
+    gp = obj.group_patience
+    if not isinstance(gp, int) or isinstance(gp, bool) or gp < 1:
+        raise PlanningError(f"{owner}.group_patience must be an int >= 1, got {gp!r}")
+    if obj.predict not in PREDICT_MODES:
+        raise PlanningError(f"{owner}.predict must be one of {', '.join(PREDICT_MODES)}, "
+                            f"got {obj.predict!r}")
+    if not isinstance(obj.sleep, bool):
+        raise PlanningError(f"{owner}.sleep must be true or false, got {obj.sleep!r}")
+    r = obj.reserve
+    if r is not None and not (_number(r) and 0.0 < r <= 1.0):
+        raise PlanningError(f"{owner}.reserve must be in (0, 1] or {none}, got {r!r}")
+    for name in ("lead_max", "reserve_distance"):
+        v = getattr(obj, name)
+        if not _number(v) or v < 0:
+            raise PlanningError(f"{owner}.{name} must be >= 0, got {v!r}")
+
+
 def check_memory_options(planner: Any) -> None:
     """Validate the planner's memory options; messages name ``Planner.<field>`` and the value."""
-    def number(v: Any) -> bool:
-        return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
-
-    gh = planner.group_hysteresis
-    if gh is not None and not (number(gh) and 0.0 <= gh < 1.0):
-        raise PlanningError(f"Planner.group_hysteresis must be in [0, 1) or None, got {gh!r}")
-    gp = planner.group_patience
-    if not isinstance(gp, int) or isinstance(gp, bool) or gp < 1:
-        raise PlanningError(f"Planner.group_patience must be an int >= 1, got {gp!r}")
-    if planner.predict not in PREDICT_MODES:
-        raise PlanningError(f"Planner.predict must be one of {', '.join(PREDICT_MODES)}, "
-                            f"got {planner.predict!r}")
-    if not isinstance(planner.sleep, bool):
-        raise PlanningError(f"Planner.sleep must be true or false, got {planner.sleep!r}")
-    for name, low_open in (("lead_max", False), ("plan_dt", True), ("reserve_distance", False)):
-        v = getattr(planner, name)
-        if not number(v) or (v <= 0 if low_open else v < 0):
-            raise PlanningError(f"Planner.{name} must be {'> 0' if low_open else '>= 0'}, "
-                                f"got {v!r}")
+    check_memory_fields(planner, "Planner", "None")
+    v = planner.plan_dt
+    if not _number(v) or v <= 0:
+        raise PlanningError(f"Planner.plan_dt must be > 0, got {v!r}")
     r = planner.reserve
-    if r is not None and not (number(r) and 0.0 < r <= 1.0):
-        raise PlanningError(f"Planner.reserve must be in (0, 1] or None, got {r!r}")
     for name, needed in (("robot_speed", planner.predict != "off"), ("capacity", r is not None)):
         v = getattr(planner, name)
         if v is None:
