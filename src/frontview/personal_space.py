@@ -203,14 +203,10 @@ def _best(goal: FloatArray, targets: FloatArray, group: FloatArray, spec: ViewSp
           space: float, world: Region | None, clearance: float, n_angles: int) -> FloatArray:
     """The best candidate for one blocked goal (see the module docstring)."""
     cand = _candidates(goal, targets[:, :2], targets[:, 2], space, n_angles)
-    cand = cand[outside_discs(cand, targets[:, :2], space)]
-    if world is not None and len(cand):
-        cand = cand[np.asarray(world.is_free(cand, clearance=clearance), dtype=bool)]
+    cand = cand[_valid(cand, targets, space, world, clearance)]
     if not len(cand):
         return goal
-    near = _ties(np.hypot(cand[:, 0] - goal[0], cand[:, 1] - goal[1]), space)
-    score = _score(cand, group, spec, world)
-    best = cand[np.lexsort((near, -score))[0]]
+    best = _pick(cand, goal, group, spec, space, world)
     # on a disc's boundary: a finer look between its neighbours on that circle
     rel = best - targets[:, :2]
     dist = np.hypot(rel[:, 0], rel[:, 1])
@@ -219,19 +215,24 @@ def _best(goal: FloatArray, targets: FloatArray, group: FloatArray, spec: ViewSp
         step = 2.0 * math.pi / n_angles
         a = math.atan2(rel[k, 1], rel[k, 0]) + np.linspace(-step, step, n_angles + 1)
         fine = targets[k, :2] + dist[k] * np.column_stack([np.cos(a), np.sin(a)])
-        return _best_of(np.concatenate([best[None], fine]), goal, targets, group, spec,
-                        space, world, clearance)
-    return np.asarray(best, dtype=np.float64)
+        cand = np.concatenate([best[None], fine])  # the first is valid: it was picked
+        return _pick(cand[_valid(cand, targets, space, world, clearance)], goal, group, spec,
+                     space, world)
+    return best
 
 
-def _best_of(cand: FloatArray, goal: FloatArray, targets: FloatArray, group: FloatArray,
-             spec: ViewSpec, space: float, world: Region | None,
-             clearance: float) -> FloatArray:
-    """The highest-scoring valid point of ``cand`` (its first row must be valid)."""
+def _valid(cand: FloatArray, targets: FloatArray, space: float, world: Region | None,
+           clearance: float) -> np.ndarray:
+    """Which candidates are outside every disc (and, in a world, free of walls)."""
     ok = outside_discs(cand, targets[:, :2], space)
-    if world is not None:
+    if world is not None and len(cand):
         ok &= np.asarray(world.is_free(cand, clearance=clearance), dtype=bool)
-    cand = cand[ok]
+    return ok
+
+
+def _pick(cand: FloatArray, goal: FloatArray, group: FloatArray, spec: ViewSpec,
+          space: float, world: Region | None) -> FloatArray:
+    """The highest-scoring candidate, the nearest to ``goal`` among ties."""
     score = _score(cand, group, spec, world)
     near = _ties(np.hypot(cand[:, 0] - goal[0], cand[:, 1] - goal[1]), space)
     return np.asarray(cand[np.lexsort((near, -score))[0]], dtype=np.float64)
