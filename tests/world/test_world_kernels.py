@@ -234,14 +234,29 @@ def test_best_pairs_is_numpys_argmin_of_the_sums(seed, n, v):
     np.testing.assert_array_equal(fast.best_pairs(leave, between, reach), want)
 
 
-def test_the_path_buffer_grows_and_matches_the_paths():
+def test_the_path_buffer_keeps_every_robots_latest_route():
+    # replans of a few robots at a time fill the shared buffer and compact it; every robot's
+    # path stays the route planned at its last goal change, and the others' are untouched
     region = random_region(3, n_obstacles=6)
-    nav = Navigator(region, NavigationParams(radius=0.15, max_speed=1.0, dt=0.1))
+    nav = Navigator(region, NavigationParams(radius=0.15, max_speed=1.0, dt=0.1,
+                                             repair_distance=0.0))
     p = region.sample_free(10, seed=1, clearance=0.5)
+    goals = region.sample_free(10, seed=2, clearance=0.5)
+    nav.set_goals(p, goals)
+    want = [w.waypoints if w.found else p[i][None]
+            for i, w in enumerate(nav.roadmap.shortest_paths(p, goals))]
     rng = np.random.default_rng(0)
-    for k in range(40):  # goals that jump every step: a replan per robot per step
-        nav.set_goals(p, region.sample_free(10, seed=k + 2, clearance=0.5))
-        flat, offsets, last = nav._padded()
-        for i, path in enumerate(nav.paths):
-            np.testing.assert_array_equal(flat[offsets[i]:offsets[i] + last[i] + 1], path)
-        p = p + 0.1 * nav.step(p) + rng.normal(0, 1e-3, p.shape)
+    sizes = set()
+    for k in range(60):
+        moved = rng.random(10) < 0.4
+        goals = np.where(moved[:, None], region.sample_free(10, seed=k + 3, clearance=0.5), goals)
+        nav.set_goals(p, goals)
+        for i, w in enumerate(nav.roadmap.shortest_paths(p, goals)):
+            if moved[i]:
+                want[i] = w.waypoints if w.found else p[i][None]
+        got = nav.paths
+        for i in range(10):
+            np.testing.assert_array_equal(got[i], want[i])
+        sizes.add(len(nav._flat))
+        p = p + rng.normal(0, 1e-3, p.shape)
+    assert len(sizes) > 1  # the buffer was compacted or grown at least once

@@ -94,6 +94,55 @@ def test_changed_goal_replans_only_that_robot():
     np.testing.assert_allclose(nav.paths[1][-1], [5.0, 3.0])
 
 
+# a wall from the south wall to y = 4: start and goal on either side of it
+WALLED = Region(boundary=[[0, 0], [10, 0], [10, 6], [0, 6]],
+                obstacles=[[[4.8, 0], [5.2, 0], [5.2, 4], [4.8, 4]]])
+
+
+def test_a_goal_that_drifts_a_little_keeps_its_path_around_the_wall():
+    nav = Navigator(WALLED, NavigationParams(radius=0.3, max_speed=1.0, dt=0.1))
+    p = np.array([[2.0, 1.0]])
+    nav.set_goals(p, [[8.0, 1.0]])
+    before = nav.paths[0]
+    assert len(before) == 4  # start, the wall's two corners at clearance 0.35, goal
+    nav.set_goals(p + np.array([0.1, 0.0]), [[8.0, 1.1]])  # 0.1 m: repaired, not planned again
+    assert (nav.n_replans, nav.n_repairs) == (1, 1)
+    np.testing.assert_array_equal(nav.paths[0][:-1], before[:-1])
+    np.testing.assert_array_equal(nav.paths[0][-1], [8.0, 1.1])
+    # the repaired path is the one a new plan would take from the same start
+    fresh = nav.roadmap.shortest_path(before[0], [8.0, 1.1]).waypoints
+    np.testing.assert_allclose(nav.paths[0], fresh, atol=1e-12)
+
+
+def test_a_goal_that_moves_far_or_out_of_sight_is_planned_anew():
+    # a box whose shrunk outline (clearance 0.35) spans x 4.15..5.85, y 1.65..3.35
+    room = Region(boundary=[[0, 0], [10, 0], [10, 6], [0, 6]],
+                  obstacles=[[[4.5, 2], [5.5, 2], [5.5, 3], [4.5, 3]]])
+    nav = Navigator(room, NavigationParams(radius=0.3, max_speed=1.0, dt=0.1))
+    p = np.array([[1.0, 1.5], [1.0, 1.5], [1.0, 1.5]])
+    nav.set_goals(p, [[7.0, 1.5], [7.0, 1.5], [7.0, 1.0]])
+    assert [len(w) for w in nav.paths] == [2, 2, 2]  # below the box, in plain view
+    # robot 0: 0.2 m up, and the line from (1, 1.5) now clips the box's corner at x = 5.85
+    # (y = 1.5 + 0.2 * 4.85 / 6 = 1.662 > 1.65); robot 1: 0.5 m, beyond repair_distance;
+    # robot 2: 0.1 m, still in view: repaired
+    goals = np.array([[7.0, 1.7], [7.0, 1.0], [7.0, 1.1]])
+    nav.set_goals(p, goals)
+    assert (nav.n_replans, nav.n_repairs) == (5, 1)
+    fresh = nav.roadmap.shortest_paths(p, goals)
+    assert len(fresh[0].waypoints) == 3  # round the corner now
+    for got, want in zip(nav.paths, fresh, strict=True):
+        np.testing.assert_allclose(got, want.waypoints, atol=1e-12)
+
+
+def test_repair_distance_zero_plans_every_move_anew():
+    nav = Navigator(WALLED, NavigationParams(radius=0.3, max_speed=1.0, dt=0.1,
+                                             repair_distance=0.0))
+    p = np.array([[2.0, 1.0]])
+    nav.set_goals(p, [[8.0, 1.0]])
+    nav.set_goals(p, [[8.0, 1.1]])
+    assert (nav.n_replans, nav.n_repairs) == (2, 0)
+
+
 def test_preferred_velocities_by_hand():
     v = preferred_velocities([[0.0, 0.0], [1.0, 1.0], [2.0, 2.0]],
                              [[3.0, 4.0], [1.0, 1.05], [2.0, 2.0]], [1.0, 1.0, 1.0], dt=0.1)
@@ -111,6 +160,9 @@ def test_preferred_velocities_by_hand():
         ({"radius": 0.0}, PlanningError, r"NavigationParams\.radius must be > 0, got 0\.0"),
         ({"dt": math.inf}, PlanningError, r"NavigationParams\.dt must be > 0, got inf"),
         ({"path_margin": -0.1}, PlanningError, r"NavigationParams\.path_margin must be >= 0"),
+        ({"repair_distance": -0.1}, PlanningError,
+         r"NavigationParams\.repair_distance must be >= 0, got -0\.1"),
+        ({"repair_distance": math.nan}, PlanningError, r"NavigationParams\.repair_distance"),
         ({"goal_tolerance": "a"}, TypeError, r"NavigationParams\.goal_tolerance must be a number"),
         ({"max_edges": 1.5}, PlanningError, r"NavigationParams\.max_edges must be an integer >= 0"),
     ],

@@ -88,6 +88,12 @@ class NavigationParams:
         ORCA horizons, seconds (> 0).
     goal_tolerance : float, optional
         A robot within this distance of its goal has arrived, metres (> 0).
+    repair_distance : float, optional
+        A goal that moves at most this far (a goal drifting with its targets)
+        keeps its path around the obstacles, with only its last point moved,
+        while the path's last bend still sees it; farther moves, and moves
+        that hide the goal, plan a new path. Metres (>= 0; 0: every move
+        plans anew).
     max_neighbors, max_edges : int, optional
         As :func:`~frontview.world.avoidance.safe_velocities`.
 
@@ -108,18 +114,20 @@ class NavigationParams:
     time_horizon: float = 2.0
     obstacle_time_horizon: float = 1.0
     goal_tolerance: float = 0.01
+    repair_distance: float = 0.2
     max_neighbors: int = 8
     max_edges: int = 6
 
     def __post_init__(self) -> None:
         for name in ("radius", "max_speed", "dt", "time_horizon", "obstacle_time_horizon",
-                     "goal_tolerance", "path_margin"):
+                     "goal_tolerance", "path_margin", "repair_distance"):
             value = getattr(self, name)
             if not isinstance(value, int | float) or isinstance(value, bool):
                 raise ParameterTypeError(f"NavigationParams.{name} must be a number, got {value!r}")
-            ok = value >= 0 if name == "path_margin" else value > 0
+            zero_ok = name in ("path_margin", "repair_distance")
+            ok = value >= 0 if zero_ok else value > 0
             if not (math.isfinite(value) and ok):
-                rel = ">= 0" if name == "path_margin" else "> 0"
+                rel = ">= 0" if zero_ok else "> 0"
                 raise PlanningError(f"NavigationParams.{name} must be {rel}, got {value!r}")
         for name in ("max_neighbors", "max_edges"):
             value = getattr(self, name)
@@ -160,17 +168,27 @@ class Navigator:
         self._body_edges = ring_edges(body)
         self._sight = EdgeIndex(self._body_edges)
         self.goals = np.zeros((0, 2))
-        self.paths: list[FloatArray] = []
         self.index = np.zeros(0, dtype=int)
         self.velocities = np.zeros((0, 2))
         self._held = np.zeros(0, dtype=int)
         self._detour = np.zeros(0, dtype=int)
         self.n_replans = 0
-        self._flat: tuple[FloatArray, np.ndarray, np.ndarray] | None = None
+        self.n_repairs = 0
+        # every path's waypoints in one buffer (path i: flat[offsets[i]:offsets[i] + last[i]
+        # + 1]), so that the per-step gathers and replans are array operations, not loops
+        self._flat = np.zeros((0, 2))
+        self._offsets = np.zeros(0, dtype=np.intp)
+        self._last = np.zeros(0, dtype=np.intp)
         self._used = 0  # points of the flat buffer in use
 
     def __repr__(self) -> str:
         return f"Navigator(n_robots={len(self.goals)}, roadmap={self.roadmap!r})"
+
+    @property
+    def paths(self) -> list[FloatArray]:
+        """Each robot's current path, from where it was planned to its goal, (n_i, 2) each."""
+        return [self._flat[o:o + n + 1].copy()
+                for o, n in zip(self._offsets.tolist(), self._last.tolist(), strict=True)]
 
     def set_goals(self, positions: Any, goals: Any) -> None:
         """Plan paths for the robots whose goal changed (all of them the first time).
@@ -186,41 +204,70 @@ class Navigator:
         m = len(p)
         if len(self.goals) != m:
             self.goals = g.copy()
-            self.paths = [p[i][None].copy() for i in range(m)]
-            self._flat = None
+            self._flat = np.zeros((2 * m + 64, 2))
+            self._flat[:m] = p
+            self._offsets = np.arange(m, dtype=np.intp)
+            self._last = np.zeros(m, dtype=np.intp)
+            self._used = m
             self.index = np.zeros(m, dtype=int)
             self.velocities = np.zeros((m, 2))
             self._held = np.zeros(m, dtype=int)
             self._detour = np.zeros(m, dtype=int)
             changed = np.ones(m, dtype=bool)
         else:
-            changed = np.hypot(*(g - self.goals).T) > self.params.goal_tolerance
+            moved = np.hypot(*(g - self.goals).T)
+            changed = moved > self.params.goal_tolerance
             self.goals = np.where(changed[:, None], g, self.goals)
+            changed &= ~self._repair(changed & (moved <= self.params.repair_distance))
         self._plan(p, np.flatnonzero(changed))
+
+    def _repair(self, small: np.ndarray) -> np.ndarray:
+        """Move the last point of the paths of ``small`` (their goal moved a little) to the new
+        goal where the point before it still sees it; returns which were repaired."""
+        which = np.flatnonzero(small & (self._last >= 1))
+        done = np.zeros(len(small), dtype=bool)
+        if not len(which):
+            return done
+        roadmap = self.roadmap
+        end = roadmap.world.nearest_free(self.goals[which], clearance=roadmap.clearance)
+        last = self._offsets[which] + self._last[which]
+        bend = self._flat[last - 1]
+        ok = np.any(end != bend, axis=1)
+        ok[ok] = roadmap._visible(bend[ok], end[ok])
+        self._flat[last[ok]] = end[ok]
+        done[which[ok]] = True
+        self.n_repairs += int(ok.sum())
+        return done
 
     def _plan(self, p: FloatArray, which: np.ndarray) -> None:
         if not len(which):
             return
-        routes = self.roadmap._routes(p[which], self.goals[which])
-        new = [p[i][None].copy() if pts is None else pts
-               for i, pts in zip(which.tolist(), routes, strict=True)]
-        for i, pts in zip(which.tolist(), new, strict=True):
-            self.paths[i] = pts
+        pts, lengths = self.roadmap._route_points(p[which], self.goals[which])
+        lost = lengths == 0
+        if lost.any():  # no path: the robot's path is where it stands
+            ends = np.cumsum(lengths)
+            parts = np.split(pts, ends[:-1])
+            for k in np.flatnonzero(lost).tolist():
+                parts[k] = p[which[k]][None]
+            pts = np.concatenate(parts)
+            lengths = np.where(lost, 1, lengths)
         self.index[which] = 0
         self.n_replans += len(which)
-        if self._flat is None:
-            return
-        # new paths go after the used part of the flat buffer (rebuilt when it is full), so
-        # that a step that replans a few robots does not gather every path again
-        flat, offsets, last = self._flat
-        lengths = np.fromiter((len(w) for w in new), dtype=np.intp, count=len(new))
-        total = int(lengths.sum())
-        if self._used + total > len(flat):
-            self._flat = None
-            return
-        flat[self._used:self._used + total] = np.concatenate(new)
-        offsets[which] = self._used + np.cumsum(lengths) - lengths
-        last[which] = lengths - 1
+        total = len(pts)
+        if self._used + total > len(self._flat):  # full: keep the other robots' paths only
+            size = self._last + 1
+            size[which] = 0
+            kept = int(size.sum())
+            starts = np.cumsum(size) - size
+            gather = np.repeat(self._offsets - starts, size) + np.arange(kept)
+            flat = np.zeros((2 * (kept + total) + 64, 2))
+            flat[:kept] = self._flat[gather]
+            self._flat, self._offsets, self._used = flat, starts, kept
+        # new paths go after the used part of the buffer, so that a step that replans a few
+        # robots moves no other path
+        self._flat[self._used:self._used + total] = pts
+        self._offsets[which] = self._used + np.cumsum(lengths) - lengths
+        self._last[which] = lengths - 1
         self._used += total
 
     def _clear(self, p: FloatArray, q: FloatArray) -> np.ndarray:
@@ -284,7 +331,7 @@ class Navigator:
 
         Returns whether each robot's waypoint is out of its sight then.
         """
-        flat, offsets, last = self._padded()
+        flat, offsets, last = self._flat, self._offsets, self._last
         fast = self._sight.kernels()
         if fast is not None and len(p):
             return np.asarray(fast[0].advance(
@@ -306,33 +353,14 @@ class Navigator:
             self.index[cand[ok]] = nxt[cand[ok]]
         return ~self._clear(p, self._waypoints(self.index))
 
-    def _padded(self) -> tuple[FloatArray, np.ndarray, np.ndarray]:
-        """Every path's waypoints in one array, each path's offset into it and last index.
-
-        Rebuilt only after paths change (``_plan``), so that the per-step gathers
-        are array indexing rather than a Python loop over robots.
-        """
-        if self._flat is None:
-            lengths = np.array([len(w) for w in self.paths], dtype=np.intp)
-            offsets = np.concatenate([[0], np.cumsum(lengths)[:-1]]).astype(np.intp)
-            used = int(lengths.sum())
-            # room for later paths (see _plan): as many points again, and some
-            flat = np.zeros((2 * used + 64, 2))
-            if self.paths:
-                flat[:used] = np.concatenate(self.paths)
-            self._flat = (flat, offsets, lengths - 1)
-            self._used = used
-        return self._flat
-
     def _waypoints(self, index: np.ndarray, robots: np.ndarray | None = None) -> FloatArray:
         """Waypoint ``index[j]`` of robot ``robots[j]`` (default: of every robot), (n, 2)."""
-        flat, offsets, _ = self._padded()
-        start = offsets if robots is None else offsets[robots]
-        return flat[start + index]
+        start = self._offsets if robots is None else self._offsets[robots]
+        return self._flat[start + index]
 
     def arrived(self, positions: Any) -> np.ndarray:
         """Whether each robot is within ``goal_tolerance`` of its path's end (goal, or nearest
         point of it with clearance)."""
         p = as_matrix(positions, "positions", 2)
-        ends = np.array([w[-1] for w in self.paths]) if self.paths else np.zeros((0, 2))
+        ends = self._flat[self._offsets + self._last]
         return np.asarray(np.hypot(*(p - ends).T) <= self.params.goal_tolerance)

@@ -192,25 +192,36 @@ class Roadmap:
 
     def _routes(self, s0: FloatArray, g0: FloatArray) -> list[FloatArray | None]:
         """The waypoints of :meth:`shortest_paths` (validated input), None where not found."""
+        pts, lengths = self._route_points(s0, g0)
+        parts = np.split(pts, np.cumsum(lengths)[:-1]) if len(lengths) else []
+        return [part if n else None for part, n in zip(parts, lengths.tolist(), strict=True)]
+
+    def _route_points(self, s0: FloatArray, g0: FloatArray) -> tuple[FloatArray, np.ndarray]:
+        """:meth:`_routes` flat: the routes' waypoints one after another, (n, 2), and each
+        route's number of waypoints, (m,) (0: not found)."""
         m = len(s0)
+        lengths = np.zeros(m, dtype=np.intp)
         if m == 0:
-            return []
+            return np.zeros((0, 2)), lengths
         # both ends surely with clearance and the goal surely in plain view (the kernels'
-        # cheap tests, False when unsure): the path below is start -> goal, no shapely needed
+        # cheap tests, False when unsure): the path is start -> goal, no shapely needed
         plain = self._sight.plain_view(s0, g0)
-        if not plain.any():
-            return self._exact_routes(s0, g0)
-        routes: list[FloatArray | None] = [None] * m
-        which = np.flatnonzero(plain)
-        pairs = np.stack([s0[which], g0[which]], axis=1)
-        apart = np.any(pairs[:, 1] != pairs[:, 0], axis=1).tolist()
-        for k, i in enumerate(which.tolist()):
-            routes[i] = pairs[k] if apart[k] else pairs[k, :1]
-        if len(which) < m:
-            rest = np.flatnonzero(~plain)
-            for i, pts in zip(rest.tolist(), self._exact_routes(s0[rest], g0[rest]), strict=True):
-                routes[i] = pts
-        return routes
+        apart = np.any(g0 != s0, axis=1)
+        lengths[plain] = 1 + apart[plain]
+        rest = np.flatnonzero(~plain)
+        exact = self._exact_routes(s0[rest], g0[rest]) if len(rest) else []
+        for i, route in zip(rest.tolist(), exact, strict=True):
+            lengths[i] = 0 if route is None else len(route)
+        ends = np.cumsum(lengths)
+        starts = ends - lengths
+        out = np.empty((int(ends[-1]), 2))
+        out[starts[plain]] = s0[plain]
+        two = plain & apart
+        out[starts[two] + 1] = g0[two]
+        for i, route in zip(rest.tolist(), exact, strict=True):
+            if route is not None:
+                out[starts[i]:ends[i]] = route
+        return out, lengths
 
     def _exact_routes(self, s0: FloatArray, g0: FloatArray) -> list[FloatArray | None]:
         """:meth:`_routes` with shapely's exact tests (m > 0)."""
