@@ -76,16 +76,28 @@ def test_velocities_agree_in_a_packed_crowd():
         p = p + 0.1 * v
 
 
-@settings(max_examples=30, deadline=None)
-@given(st.integers(0, 100_000), st.booleans())
-def test_step_checks_agree_with_numpy(seed, with_movers):
+def _step_checks(seed, with_movers):
     region, p, _, _, r, vmax, movers = _scene(seed, overlap=seed % 2 == 0)
     rng = np.random.default_rng(seed)
     w = p[:, None, :] + rng.normal(0, 0.15, (len(p), 3, 2))
     fast, slow = _both(lambda: step_is_safe(p, w, r, vmax, region, dt=0.2,
                                             movers=movers if with_movers else None))
     np.testing.assert_array_equal(fast, slow)
-    assert 0 < fast.sum() < len(p)  # both outcomes occur, so the test can tell them apart
+    return fast
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(0, 100_000), st.booleans())
+def test_step_checks_agree_with_numpy(seed, with_movers):
+    _step_checks(seed, with_movers)
+
+
+@pytest.mark.parametrize("with_movers", [False, True])
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_step_check_scenes_have_safe_and_unsafe_steps(seed, with_movers):
+    # so that the agreement above can tell the two outcomes apart (some scenes are all unsafe)
+    fast = _step_checks(seed, with_movers)
+    assert 0 < fast.sum() < len(fast)
 
 
 @settings(max_examples=30, deadline=None)

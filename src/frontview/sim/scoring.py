@@ -76,12 +76,19 @@ def score_sample(
         tgt = targets[seen]
         each = _evaluate_pairs(pos, tgt, spec)
         if each.size:
-            free = world.free_space
-            clear = (shapely.intersects_xy(free, pos[:, 0], pos[:, 1])
-                     & shapely.intersects_xy(free, tgt[:, 0], tgt[:, 1]))
-            clear[clear] = ~_sight_lines(world).crosses(pos[clear], tgt[clear, :2])
-            inside = in_field_of_view(np.column_stack([pos, pan[who]]), tgt, spec.fov)
-            each = np.where(inside, np.where(clear, each, 0.0), 0.0)
+            sight = _sight_lines(world)
+            n = len(pos)
+            ends = np.concatenate([pos, tgt[:, :2]])
+            free = sight.surely_inside_points(ends)  # the raster, then shapely for the rest
+            if not free.all():
+                free[~free] = shapely.intersects_xy(world.free_space, ends[~free, 0],
+                                                    ends[~free, 1])
+            clear = free[:n] & free[n:]
+            clear[clear] = ~sight.crosses(pos[clear], tgt[clear, :2])
+            each = np.where(clear, each, 0.0)
+            if spec.fov is not None:
+                inside = in_field_of_view(np.column_stack([pos, pan[who]]), tgt, spec.fov)
+                each = np.where(inside, each, 0.0)
     else:
         # the kernel of evaluate(): these arrays are ours and finite, no need to check
         each = _evaluate_pairs(pos, targets[seen], spec)

@@ -217,7 +217,8 @@ class WorldDriver:
         if not ok.any():
             return goals
         out = goals.copy()
-        out[ok] = self.world.nearest_free(goals[ok], clearance=self.clearance)
+        # the roadmap's space is S shrunk by this clearance (its raster first, then shapely)
+        out[ok] = self.navigator.roadmap._nearest_free(goals[ok])
         return out
 
     def step(

@@ -229,7 +229,7 @@ class Navigator:
         if not len(which):
             return done
         roadmap = self.roadmap
-        end = roadmap.world.nearest_free(self.goals[which], clearance=roadmap.clearance)
+        end = roadmap._nearest_free(self.goals[which])
         last = self._offsets[which] + self._last[which]
         bend = self._flat[last - 1]
         ok = np.any(end != bend, axis=1)

@@ -223,12 +223,20 @@ class Roadmap:
                 out[starts[i]:ends[i]] = route
         return out, lengths
 
+    def _nearest_free(self, points: FloatArray) -> FloatArray:
+        """``world.nearest_free(points, clearance=self.clearance)``, (n, 2): points the
+        kernels' raster finds surely in the shrunk space stay put without asking shapely."""
+        out = np.array(points, dtype=np.float64, copy=True)
+        unsure = ~self._sight.surely_inside_points(out)
+        if unsure.any():
+            out[unsure] = self.world.nearest_free(out[unsure], clearance=self.clearance)
+        return out
+
     def _exact_routes(self, s0: FloatArray, g0: FloatArray) -> list[FloatArray | None]:
         """:meth:`_routes` with shapely's exact tests (m > 0)."""
         m = len(s0)
         # points too close to a wall join the graph at their nearest point with clearance
-        s = self.world.nearest_free(s0, clearance=self.clearance)
-        g = self.world.nearest_free(g0, clearance=self.clearance)
+        s, g = np.split(self._nearest_free(np.concatenate([s0, g0])), 2)
         # a goal in plain view is reached straight (the shortest path, and what Dijkstra
         # would return): only the others need the graph, which is what a robot tracking a
         # goal that moves a little every step saves
