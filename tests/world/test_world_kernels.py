@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 
@@ -134,11 +135,14 @@ def test_navigator_runs_alike_on_both_paths():
     np.testing.assert_allclose(fast, slow, rtol=0, atol=1e-6)
 
 
-def test_the_environment_switch_selects_numpy(monkeypatch):
-    monkeypatch.setenv("FRONTVIEW_NUMBA", "0")
-    assert _kernels.load() is None
-    monkeypatch.setenv("FRONTVIEW_NUMBA", "1")
-    assert _kernels.load() is not None
+@pytest.mark.parametrize(("value", "numpy"), [("0", True), ("1", False)])
+def test_the_environment_switch_selects_numpy(value, numpy):
+    code = ("from frontview.world import _kernels; import sys; "
+            "sys.exit(0 if (_kernels.load() is None) == (sys.argv[1] == 'numpy') else 1)")
+    env = {**os.environ, "FRONTVIEW_NUMBA": value}
+    out = subprocess.run([sys.executable, "-c", code, "numpy" if numpy else "numba"], env=env,
+                         capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
 
 
 def test_the_cli_does_not_import_numba():

@@ -4,8 +4,9 @@ numba is imported on the first call of :func:`load` (when a navigator first
 steps), never at ``import frontview``, so the CLI starts as fast without it.
 The kernels are compiled with ``cache=True``: the first run on a machine
 compiles them (a few seconds), later runs load them from numba's cache.
-Setting ``FRONTVIEW_NUMBA=0`` in the environment, or :func:`use_kernels`
-(False), selects the numpy code, which gives the same answers.
+Setting ``FRONTVIEW_NUMBA=0`` in the environment (read once, at the first
+call), or :func:`use_kernels` (False), selects the numpy code, which gives the
+same answers.
 """
 
 from __future__ import annotations
@@ -27,10 +28,12 @@ def use_kernels(enabled: bool) -> bool:
 
 def load() -> ModuleType | None:
     """The kernel module, or None (numba missing or broken, or kernels turned off)."""
-    if not _state["enabled"] or os.environ.get("FRONTVIEW_NUMBA", "1") == "0":
+    if not _state["enabled"]:
         return None
     if not _state["tried"]:
         _state["tried"] = True
+        if os.environ.get("FRONTVIEW_NUMBA", "1") == "0":
+            return None  # module stays None: numpy for the rest of the process
         try:
             import numba  # noqa: F401
 

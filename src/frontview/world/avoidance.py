@@ -352,7 +352,18 @@ def safe_velocities(
     vc = vp if velocities is None else as_matrix(velocities, "velocities", 2)
     if vc.shape != p.shape:
         raise InputShapeError(f"velocities must have shape {p.shape}, got shape {vc.shape}")
-    mv = _movers(movers)
+    return _safe_velocities(p, vp, r, vmax, world, dt, vc, tau, tau_obs, max_neighbors,
+                            max_edges, _movers(movers))
+
+
+def _safe_velocities(
+    p: FloatArray, vp: FloatArray, r: FloatArray, vmax: FloatArray, world: Region | None,
+    dt: float, vc: FloatArray, tau: float, tau_obs: float, max_neighbors: int, max_edges: int,
+    mv: tuple[FloatArray, FloatArray, FloatArray] | None,
+) -> FloatArray:
+    """:func:`safe_velocities` on validated arrays (``r``, ``vmax`` per robot, ``mv`` the
+    validated movers or None)."""
+    m = len(p)
     if m == 0:
         return np.zeros((0, 2))
     kernels = _kernels.load()

@@ -21,7 +21,7 @@ import shapely
 from .._validate import FloatArray, as_matrix
 from ..errors import InputShapeError, ParameterTypeError, PlanningError
 from ._geometry import EdgeIndex, ring_edges
-from .avoidance import safe_velocities
+from .avoidance import _movers, _safe_velocities
 from .region import Region
 from .roadmap import Roadmap
 
@@ -62,7 +62,11 @@ def preferred_velocities(
         raise InputShapeError(f"waypoints must have shape {p.shape}, got shape {w.shape}")
     if not (isinstance(dt, int | float) and math.isfinite(dt) and dt > 0):
         raise PlanningError(f"dt must be finite and > 0, got {dt!r}")
-    vmax = np.broadcast_to(np.asarray(max_speed, dtype=float), (len(p),))
+    return _preferred(p, w, np.broadcast_to(np.asarray(max_speed, dtype=float), (len(p),)), dt)
+
+
+def _preferred(p: FloatArray, w: FloatArray, vmax: FloatArray, dt: float) -> FloatArray:
+    """:func:`preferred_velocities` on validated arrays."""
     d = w - p
     dist = np.hypot(d[:, 0], d[:, 1])
     speed = np.minimum(vmax, dist / dt)
@@ -174,6 +178,7 @@ class Navigator:
         self._detour = np.zeros(0, dtype=int)
         self.n_replans = 0
         self.n_repairs = 0
+        self._radii = np.zeros(0)
         # every path's waypoints in one buffer (path i: flat[offsets[i]:offsets[i] + last[i]
         # + 1]), so that the per-step gathers and replans are array operations, not loops
         self._flat = np.zeros((0, 2))
@@ -307,15 +312,19 @@ class Navigator:
             self._plan(p, np.flatnonzero(hidden))
             self._advance(p)
         target = self._waypoints(self.index)
-        vp = preferred_velocities(p, target, vmax, dt=prm.dt)
+        vp = _preferred(p, target, vmax, prm.dt)
         # right-hand rule against deadlocks: a robot that wants to move but has been
         # held still for a while sidesteps to its right for a while
         detour = self._detour > 0
-        vp[detour] = vp[detour] @ np.array([[0.0, -1.0], [1.0, 0.0]])
-        v = safe_velocities(
-            p, vp, prm.radius, vmax, self.world, dt=prm.dt, velocities=self.velocities,
-            time_horizon=prm.time_horizon, obstacle_time_horizon=prm.obstacle_time_horizon,
-            max_neighbors=prm.max_neighbors, max_edges=prm.max_edges, movers=movers,
+        if detour.any():
+            vp[detour] = vp[detour] @ np.array([[0.0, -1.0], [1.0, 0.0]])
+        if len(self._radii) != m:
+            self._radii = np.full(m, float(prm.radius))
+        # positions and speeds are checked above, the rest are ours: the unchecked core
+        v = _safe_velocities(
+            p, vp, self._radii, np.ascontiguousarray(vmax), self.world, prm.dt, self.velocities,
+            prm.time_horizon, prm.obstacle_time_horizon, prm.max_neighbors, prm.max_edges,
+            _movers(movers),
         )
         self.velocities = v
         wants = np.hypot(*vp.T) > 0.5 * vmax
