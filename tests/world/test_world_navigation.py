@@ -134,6 +134,25 @@ def test_a_goal_that_moves_far_or_out_of_sight_is_planned_anew():
         np.testing.assert_allclose(got, want.waypoints, atol=1e-12)
 
 
+def test_goals_known_free_repair_as_the_tested_ones():
+    # goals pushed against the wall (as keep_free does) drift along it; telling the navigator
+    # they are the roadmap's own free points skips its test and changes nothing
+    params = NavigationParams(radius=0.3, max_speed=1.0, dt=0.1)
+    told, tested = Navigator(WALLED, params), Navigator(WALLED, params)
+    p = np.array([[2.0, 1.0], [2.0, 3.0]])
+    goals = np.array([[8.0, 0.1], [5.3, 2.0]])  # in the south wall's band, in the wall
+    for _ in range(12):
+        kept = told.roadmap._nearest_free(goals)
+        told.set_goals(p, kept, free=np.ones(2, dtype=bool))
+        tested.set_goals(p, kept)
+        for a, b in zip(told.paths, tested.paths, strict=True):
+            np.testing.assert_array_equal(a, b)
+        goals = goals + np.array([0.03, -0.01])
+    assert told.n_repairs == tested.n_repairs > 0
+    with pytest.raises(InputShapeError, match=r"free must have shape \(2,\), got shape \(3,\)"):
+        told.set_goals(p, kept, free=[True, True, False])
+
+
 def test_repair_distance_zero_plans_every_move_anew():
     nav = Navigator(WALLED, NavigationParams(radius=0.3, max_speed=1.0, dt=0.1,
                                              repair_distance=0.0))

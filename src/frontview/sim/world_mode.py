@@ -121,6 +121,7 @@ class WorldDriver:
             if idle.kind == "busy-paths" else None
         )
         self._seen = 0
+        self._kept = np.zeros((0, 2))  # the last goals keep_free returned
         self.emergency_stops = 0
         self.mover_stops = 0  # of which for movers alone (standing still was better)
         self.cornered = 0  # robot-steps whose step and standing still both fail the movers
@@ -219,6 +220,7 @@ class WorldDriver:
         out = goals.copy()
         # the roadmap's space is S shrunk by this clearance (its raster first, then shapely)
         out[ok] = self.navigator.roadmap._nearest_free(goals[ok])
+        self._kept = out  # the navigator need not test these again (step)
         return out
 
     def step(
@@ -263,7 +265,9 @@ class WorldDriver:
         p = view[:, :2]
         target = np.where(np.isnan(goals), self.hold, goals)
         target = np.where(alive[:, None], target, p)  # an empty battery: stay put
-        self.navigator.set_goals(p, target)
+        kept = self._kept
+        free = None if kept.shape != target.shape else np.all(target == kept, axis=1)
+        self.navigator.set_goals(p, target, free=free)
         v = self.navigator.step(p, max_speed=self.vmax, movers=movers)
         v[~alive] = 0.0
         self.navigator.velocities[~alive] = 0.0

@@ -195,12 +195,16 @@ class Navigator:
         return [self._flat[o:o + n + 1].copy()
                 for o, n in zip(self._offsets.tolist(), self._last.tolist(), strict=True)]
 
-    def set_goals(self, positions: Any, goals: Any) -> None:
+    def set_goals(self, positions: Any, goals: Any, *, free: Any = None) -> None:
         """Plan paths for the robots whose goal changed (all of them the first time).
 
         Parameters
         ----------
         positions, goals : array_like, shape (M, 2)
+        free : array_like of bool, shape (M,), optional
+            Goals known to lie where the roadmap's paths may end (points that
+            :meth:`Roadmap.nearest_free <frontview.world.Roadmap>` leaves put,
+            such as its own results): a repair skips that test for them.
         """
         p = as_matrix(positions, "positions", 2)
         g = as_matrix(goals, "goals", 2)
@@ -223,10 +227,13 @@ class Navigator:
             moved = np.hypot(*(g - self.goals).T)
             changed = moved > self.params.goal_tolerance
             self.goals = np.where(changed[:, None], g, self.goals)
-            changed &= ~self._repair(changed & (moved <= self.params.repair_distance))
+            known = np.zeros(m, dtype=bool) if free is None else np.asarray(free, dtype=bool)
+            if known.shape != (m,):
+                raise InputShapeError(f"free must have shape ({m},), got shape {known.shape}")
+            changed &= ~self._repair(changed & (moved <= self.params.repair_distance), known)
         self._plan(p, np.flatnonzero(changed))
 
-    def _repair(self, small: np.ndarray) -> np.ndarray:
+    def _repair(self, small: np.ndarray, free: np.ndarray) -> np.ndarray:
         """Move the last point of the paths of ``small`` (their goal moved a little) to the new
         goal where the point before it still sees it; returns which were repaired."""
         which = np.flatnonzero(small & (self._last >= 1))
@@ -234,7 +241,10 @@ class Navigator:
         if not len(which):
             return done
         roadmap = self.roadmap
-        end = roadmap._nearest_free(self.goals[which])
+        end = self.goals[which]
+        unsure = ~free[which]
+        if unsure.any():
+            end[unsure] = roadmap._nearest_free(end[unsure])
         last = self._offsets[which] + self._last[which]
         bend = self._flat[last - 1]
         ok = np.any(end != bend, axis=1)
