@@ -77,6 +77,9 @@ def wrap_angle(angle: Any) -> Any:
     return float(out) if np.ndim(out) == 0 else out
 
 
+_SMALL = 128  # arrays below this size take np.remainder in modulo
+
+
 def modulo(x: Any, period: float) -> Any:
     """``np.remainder(x, period)`` for ``period > 0``, bit for bit, at half its cost.
 
@@ -90,7 +93,7 @@ def modulo(x: Any, period: float) -> Any:
     >>> modulo(np.array([-1.0, 7.0]), 3.0)
     array([2., 1.])
     """
-    if np.size(x) < 128:  # small arrays: the call overheads decide, and one call is fewer
+    if np.size(x) < _SMALL:  # small arrays: the call overheads decide, and one call is fewer
         return np.remainder(x, period)
     out = np.fmod(x, period)
     np.add(out, period, out=out, where=out < 0)
@@ -277,6 +280,13 @@ def unicycle_step(
     array([[0.0025, 0.    , 0.    , 0.05  , 0.    ]])
     """
     m = state.shape[0]
+    fast = _compiled()
+    if fast is not None and m:  # the same numbers, bit for bit, in one call
+        s, d, t = fast(
+            np.ascontiguousarray(state, dtype=np.float64),
+            np.ascontiguousarray(command, dtype=np.float64), _per_robot(limits, m), float(dt),
+            _NO_HALT if halt is None else np.asarray(halt, dtype=np.bool_), halt is not None)
+        return UnicycleStep(s, d, t)
     if m >= SUBSET_MIN:
         moving = (state[:, SPEED] != 0.0) | (state[:, TURN_RATE] != 0.0)
         moving |= (command[:, 0] != 0.0) | (command[:, 1] != 0.0)
@@ -295,6 +305,32 @@ def unicycle_step(
                 out[rows], distance[rows], turned[rows] = sub.state, sub.distance, sub.turned
             return UnicycleStep(out, distance, turned)
     return _step(state, command, limits, dt, halt)
+
+
+_NO_HALT = np.zeros(0, dtype=np.bool_)
+_PER_ROBOT: dict[int, tuple[UnicycleLimits, FloatArray]] = {}
+
+
+def _per_robot(limits: UnicycleLimits, m: int) -> FloatArray:
+    """The step's four limits per robot, ``(4, m)`` (kept for the last few teams)."""
+    entry = _PER_ROBOT.get(id(limits))
+    if entry is None or entry[0] is not limits or entry[1].shape[1] != m:
+        if len(_PER_ROBOT) >= 8:
+            _PER_ROBOT.clear()
+        table = np.empty((4, m))
+        for row, value in enumerate((limits.max_speed, limits.max_turn_rate, limits.max_accel,
+                                     limits.max_turn_accel)):
+            table[row] = value
+        entry = _PER_ROBOT[id(limits)] = (limits, table)
+    return entry[1]
+
+
+def _compiled() -> Any:
+    """The kernel of :mod:`._numba_unicycle`, or None (numba missing or turned off: numpy)."""
+    from ..world import _kernels
+
+    kernels = _kernels.load()
+    return None if kernels is None else kernels.unicycle_steps
 
 
 def _step(

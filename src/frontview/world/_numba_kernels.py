@@ -20,6 +20,7 @@ import math
 import numpy as np
 
 from .._jit import njit
+from ..dynamics._numba_unicycle import unicycle_steps  # noqa: F401  (the bodies' step)
 
 _TINY = 1e-300
 
