@@ -101,7 +101,10 @@ def test_pipeline_rows(rows):
             _positive(r, "sense_s", "estimate_s")
     kinds = {r["kind"]: r for r in rows["pipeline"]}
     assert (kinds["world_crowd"]["K"], kinds["world_crowd"]["M"]) == (100, 200)
-    _positive(kinds["world_crowd"], "robot_steps_per_s", "navigate_s")
+    _positive(kinds["world_crowd"], "robot_steps_per_s", "inner_robot_steps_per_s", "navigate_s")
+    crowd = kinds["world_crowd"]
+    assert crowd["meets_target"] == (crowd["inner_robot_steps_per_s"]
+                                     >= crowd["target_inner_robot_steps_per_s"])
     assert (kinds["dense_crowd"]["K"], kinds["dense_crowd"]["M"]) == (500, 1000)
     for kind in ("world_crowd_plan", "dense_crowd"):
         _positive(kinds[kind], "median_ms", "reference_ms")

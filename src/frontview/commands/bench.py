@@ -81,6 +81,7 @@ TARGETS = {
     "target_ms": ("median_ms", "<="),
     "target_pairs_per_s": ("pairs_per_s", ">="),
     "target_robot_steps_per_s": ("robot_steps_per_s", ">="),
+    "target_inner_robot_steps_per_s": ("inner_robot_steps_per_s", ">="),
     "target_ratio": ("ratio", ">="),
 }
 
