@@ -64,7 +64,7 @@ from ..config import DEFAULT_RADIUS, IdlePolicy
 from ..dynamics.unicycle import UnicycleLimits
 from ..errors import ScenarioError
 from ..evaluation import ViewSpec
-from ..world.avoidance import step_is_safe
+from ..world.avoidance import _steps_safe, step_is_safe
 from ..world.navigation import NavigationParams, Navigator
 from ..world.occupancy import OccupancyMap
 from ..world.region import Region
@@ -122,6 +122,7 @@ class WorldDriver:
         )
         self._seen = 0
         self._kept = np.zeros((0, 2))  # the last goals keep_free returned
+        self._radii = np.zeros(0)
         self.emergency_stops = 0
         self.mover_stops = 0  # of which for movers alone (standing still was better)
         self.cornered = 0  # robot-steps whose step and standing still both fail the movers
@@ -306,7 +307,10 @@ class WorldDriver:
         p = state[:, :2]
         points = arc_hull(state, out)
         dtheta = np.remainder(out[:, 2] - state[:, 2] + math.pi, _TWO_PI) - math.pi
-        safe = step_is_safe(p, points, self.params.radius, self.vmax, self.world, dt=dt)
+        if len(self._radii) != len(p):
+            self._radii = np.full(len(p), float(self.params.radius))
+        # our own arrays, checked when the driver was made: the avoidance's unchecked core
+        safe = _steps_safe(p, points, self._radii, self.vmax, self.world, float(dt), None)
         stop = check & (~safe | (np.abs(dtheta) >= math.pi))
         if movers is not None and len(movers[0]):
             # against the movers (people, who walk on), standing still is no refuge: a robot

@@ -520,10 +520,18 @@ def step_is_safe(
     w = np.asarray(waypoints, dtype=float)
     if w.ndim != 3 or w.shape[0] != m or w.shape[2] != 2:
         raise InputShapeError(f"waypoints must have shape ({m}, P, 2), got shape {w.shape}")
-    r = _per_robot(radius, m, "radius")
-    vmax = _per_robot(max_speed, m, "max_speed")
-    dt = _positive("dt", dt)
-    mv = _movers(movers)
+    return _steps_safe(p, w, _per_robot(radius, m, "radius"),
+                       _per_robot(max_speed, m, "max_speed"), world, _positive("dt", dt),
+                       _movers(movers))
+
+
+def _steps_safe(
+    p: FloatArray, w: FloatArray, r: FloatArray, vmax: FloatArray, world: Region | None,
+    dt: float, mv: tuple[FloatArray, FloatArray, FloatArray] | None,
+) -> np.ndarray:
+    """:func:`step_is_safe` on validated arrays (``r``, ``vmax`` per robot, ``mv`` the
+    validated movers or None)."""
+    m = len(p)
     kernels = _kernels.load()
     if kernels is not None and m:
         q, u, rk = mv if mv is not None else (np.zeros((0, 2)),) * 2 + (np.zeros(0),)
