@@ -47,6 +47,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._validate import FloatArray
+from ..dynamics.unicycle import modulo
 from ..world.avoidance import safe_velocities, step_is_safe
 from .team import Team
 
@@ -78,13 +79,16 @@ def arc_hull(start: FloatArray, end: FloatArray) -> FloatArray:
     """Points ``(M, 2, 2)`` whose hull with the start holds each unicycle's arc: its end
     and the apex of its end tangents (as :mod:`frontview.sim.world_mode` checks them)."""
     p = start[:, :2]
-    chord = end[:, :2] - p
-    dtheta = np.remainder(end[:, 2] - start[:, 2] + math.pi, _TWO_PI) - math.pi
-    half = 0.5 * np.hypot(chord[:, 0], chord[:, 1])
-    reach = half / np.maximum(np.cos(0.5 * dtheta), 1e-12)
-    ahead = np.column_stack([np.cos(start[:, 2]), np.sin(start[:, 2])])
-    reach = np.where(np.einsum("ij,ij->i", chord, ahead) < 0.0, -reach, reach)  # reversing
-    return np.stack([end[:, :2], p + reach[:, None] * ahead], axis=1)
+    cx, cy = end[:, 0] - start[:, 0], end[:, 1] - start[:, 1]
+    dtheta = modulo(end[:, 2] - start[:, 2] + math.pi, _TWO_PI) - math.pi
+    reach = 0.5 * np.hypot(cx, cy) / np.maximum(np.cos(0.5 * dtheta), 1e-12)
+    ax, ay = np.cos(start[:, 2]), np.sin(start[:, 2])
+    reach[cx * ax + cy * ay < 0.0] *= -1.0  # reversing: the apex is behind
+    out = np.empty((len(start), 2, 2))
+    out[:, 0] = end[:, :2]
+    out[:, 1, 0] = p[:, 0] + reach * ax
+    out[:, 1, 1] = p[:, 1] + reach * ay
+    return out
 
 
 def open_plane_step(

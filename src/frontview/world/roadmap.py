@@ -119,6 +119,7 @@ class Roadmap:
         w = np.hypot(*(self.nodes[i] - self.nodes[j]).T) + _ZERO_LENGTH
         self._pairs = (np.concatenate([i, j]), np.concatenate([j, i]), np.concatenate([w, w]))
         self._between: tuple[FloatArray, np.ndarray] | None = None
+        self._node_paths()  # node-to-node distances with the graph, not in a robot's first step
 
     def __repr__(self) -> str:
         return (
