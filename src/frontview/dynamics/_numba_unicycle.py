@@ -84,6 +84,13 @@ def _row(state: np.ndarray, command: np.ndarray, i: int, vmax: float, wmax: floa
     turned[i] = abs(dtheta)
 
 
+@njit(cache=True, inline="always")
+def _moving(state: np.ndarray, command: np.ndarray, i: int, halted: bool) -> bool:
+    """Whether row ``i`` moves or is told to (a halted robot does not)."""
+    return not halted and (state[i, 3] != 0.0 or state[i, 4] != 0.0
+                           or command[i, 0] != 0.0 or command[i, 1] != 0.0)
+
+
 @njit(cache=True)
 def unicycle_steps(state: np.ndarray, command: np.ndarray, limits: np.ndarray, dt: float,
                    halt: np.ndarray, has_halt: bool
@@ -99,24 +106,14 @@ def unicycle_steps(state: np.ndarray, command: np.ndarray, limits: np.ndarray, d
     out = np.empty_like(state)
     distance = np.zeros(m)
     turned = np.zeros(m)
-    subset = False
     if m >= subset_min:
         n = 0
         for i in range(m):
-            moving = (state[i, 3] != 0.0 or state[i, 4] != 0.0
-                      or command[i, 0] != 0.0 or command[i, 1] != 0.0)
-            if has_halt and halt[i]:
-                moving = False
-            if moving:
+            if _moving(state, command, i, has_halt and halt[i]):
                 n += 1
-        subset = 4 * n <= 3 * m
-        if subset:
+        if 4 * n <= 3 * m:  # the numpy code's subset: the others stay exactly as they are
             for i in range(m):
-                moving = (state[i, 3] != 0.0 or state[i, 4] != 0.0
-                          or command[i, 0] != 0.0 or command[i, 1] != 0.0)
-                if has_halt and halt[i]:
-                    moving = False
-                if moving:
+                if _moving(state, command, i, has_halt and halt[i]):
                     _row(state, command, i, vmax[i], wmax[i], amax[i], awmax[i], dt, False,
                          out, distance, turned, n < small)
                 else:
