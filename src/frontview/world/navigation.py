@@ -3,10 +3,11 @@
 The pure pieces are :func:`preferred_velocities` (head for the current
 waypoint) and :func:`frontview.world.avoidance.safe_velocities` (keep apart
 and off the walls). :class:`Navigator` is the stateful shell the simulator
-holds: it plans paths when goals change, moves each robot's waypoint along
-its path (skipping to the farthest waypoint already in clear view, and
-replanning when a robot has been pushed out of sight of its path), and
-returns safe velocities every step.
+holds: it plans paths when goals change (a goal that drifts a little keeps
+its path, with the end moved, while the path's last bend sees it), moves each
+robot's waypoint along its path (skipping to the farthest waypoint already in
+clear view, and replanning when a robot has been pushed out of sight of its
+path), and returns safe velocities every step.
 """
 
 from __future__ import annotations
@@ -202,9 +203,9 @@ class Navigator:
         ----------
         positions, goals : array_like, shape (M, 2)
         free : array_like of bool, shape (M,), optional
-            Goals known to lie where the roadmap's paths may end (points that
-            :meth:`Roadmap.nearest_free <frontview.world.Roadmap>` leaves put,
-            such as its own results): a repair skips that test for them.
+            Goals known to lie in the roadmap's shrunk free space (points that
+            :meth:`Region.nearest_free` at the roadmap's clearance leaves put,
+            such as its results): a repair skips that test for them.
         """
         p = as_matrix(positions, "positions", 2)
         g = as_matrix(goals, "goals", 2)
