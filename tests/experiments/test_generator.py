@@ -81,6 +81,9 @@ def test_clearances_hold(seed, m, k, n_obs):
     ({"target_motion": "brownian"}, "GeneratorConfig.target_motion must be one of"),
     ({"target_motion": "random_walk", "n_obstacles": 2}, "'random_walk' ignores obstacles"),
     ({"policy": 3}, "GeneratorConfig.policy must be a policy name"),
+    ({"controller": "pursuitt"}, r"GeneratorConfig.controller must be one of .*pursuit.*, "
+                                 r"got 'pursuitt'"),
+    ({"controller": None}, "GeneratorConfig.controller must be one of"),
 ])
 def test_config_validation(kwargs, match):
     with pytest.raises(ValueError, match=match):
@@ -118,3 +121,14 @@ def test_world_section_only_where_the_schema_has_one():
     assert rects == expect
     assert gen.scenario.world is not None
     assert "world" not in generate_scenario(GeneratorConfig(**cfg), seed=3).document
+
+
+def test_controller_goes_into_the_document_and_the_default_is_unchanged():
+    base = generate_scenario(GeneratorConfig(duration=5.0), seed=3)
+    chosen = generate_scenario(GeneratorConfig(duration=5.0, controller="pursuit"), seed=3)
+    assert base.document["controller"] == {"kind": "kanayama"}
+    assert chosen.document["controller"] == {"kind": "pursuit"}
+    assert type(chosen.scenario.controller).__name__ == "PursuitController"
+    # the controller draws nothing: everything else is the same scenario
+    rest = {k: v for k, v in chosen.document.items() if k != "controller"}
+    assert rest == {k: v for k, v in base.document.items() if k != "controller"}

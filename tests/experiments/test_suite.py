@@ -19,6 +19,14 @@ def test_suite_v1_is_frozen_and_valid():
     assert battery and all(m.seeds >= 20 for m in battery)
 
 
+def test_suite_v2_is_v1_with_the_pursuit_controller():
+    assert [m.name for m in SUITES["v2"]] == [m.name for m in SUITES["v1"]]
+    for old, new in zip(SUITES["v1"], SUITES["v2"], strict=True):
+        assert new.generator == {**old.generator, "controller": "pursuit"}
+        assert (new.seeds, new.tags) == (old.seeds, old.tags)
+        assert new.config().controller == "pursuit" and old.config().controller == "kanayama"
+
+
 def test_pareto_front_and_member_errors():
     assert pareto_front([0.8, 0.8, 0.7], [2.0, 3.0, 1.0]) == [True, False, True]
     with pytest.raises(ParameterError, match="suite 'v1' has no member 'nope'"):

@@ -143,5 +143,5 @@ def test_an_unknown_policy_name_lists_the_presets_too():
 
     with pytest.raises(UnknownNameError, match=r"unknown policy 'calmer' \(choose from acmommt, "
                        r"nearest, paper, static, or a preset of paper: calm, calm-open, "
-                       r"endurance, stable\)"):
+                       r"endurance, frontal-open, stable\)"):
         parse_policy_spec("calmer")

@@ -30,8 +30,9 @@ MODELS = (
 )
 CONTEXT = PolicyContext(spec=SPEC, robots=START, targets=MODELS, duration=4.0, plan_dt=0.5)
 # every registered policy, and the paper's with each of its other assignment rules
-# (the former "hungarian" and "energy" policies)
-VARIANTS = [*policy_names(), "paper:assignment=hungarian", "paper:assignment=energy"]
+# (the former "hungarian" and "energy" policies), and the preset whose plans are TeamPlans
+VARIANTS = [*policy_names(), "paper:assignment=hungarian", "paper:assignment=energy",
+            "frontal-open"]
 
 
 def build(variant):

@@ -35,6 +35,7 @@ import yaml
 from shapely.geometry import LineString, box
 
 from .._validate import FloatArray
+from ..controllers import CONTROLLERS
 from ..errors import ParameterError
 from ..scenario.schema import TOP_KEYS, Scenario, parse_scenario
 
@@ -91,6 +92,10 @@ class GeneratorConfig:
         (not written: no sleep).
     policy : str or None
         A team policy name for the scenario's ``policy`` key; default None.
+    controller : str
+        The robots' tracking controller, a registered ``controller.kind``
+        (:mod:`frontview.controllers`); default ``"kanayama"``. In a world the
+        navigator drives the robots and the controller is not used.
     world : bool
         Write the arena and obstacles as the scenario's ``world`` section
         (needs a schema with one); default False.
@@ -128,6 +133,7 @@ class GeneratorConfig:
     idle_power: float = 0.5
     sleep_power: float | None = None
     policy: str | None = None
+    controller: str = "kanayama"
     world: bool = False
 
     def __post_init__(self) -> None:
@@ -174,6 +180,11 @@ class GeneratorConfig:
             )
         if not isinstance(self.world, bool):
             raise ParameterError(f"GeneratorConfig.world must be true or false, got {self.world!r}")
+        if not isinstance(self.controller, str) or self.controller not in CONTROLLERS:
+            raise ParameterError(
+                f"GeneratorConfig.controller must be one of {', '.join(CONTROLLERS.names())}, "
+                f"got {self.controller!r}"
+            )
         if self.world and "world" not in TOP_KEYS:
             raise ParameterError(
                 "GeneratorConfig.world needs a scenario schema with a `world` section, "
@@ -389,7 +400,7 @@ def generate_scenario(config: GeneratorConfig, *, seed: int) -> GeneratedScenari
         "sim": {"duration": cfg.duration, "dt": cfg.dt, "plan_dt": cfg.plan_dt,
                 "goal_motion": cfg.goal_motion},
         "view": {"d_opt": cfg.d_opt, "sigma": cfg.sigma},
-        "controller": {"kind": "kanayama"},
+        "controller": {"kind": cfg.controller},
         "robot_defaults": {
             "max_speed": cfg.robot_speed,
             "battery": {"capacity": cfg.battery_capacity, "per_meter": cfg.per_meter,

@@ -5,7 +5,12 @@ configuration (:class:`~frontview.experiments.GeneratorConfig`), its seeds and
 tags (``open``/``world``, ``few``/``crowded``, ``slow``/``fast``,
 ``battery``). A suite's name carries its version (``v1``); a member is
 never changed once released, a new version is added instead, so numbers
-measured on ``v1`` stay comparable.
+measured on ``v1`` stay comparable. ``v2`` has ``v1``'s members with the
+``pursuit`` tracking controller
+(:class:`~frontview.controllers.PursuitController`) instead of ``kanayama``:
+on the open-plane members it closes the gap that Kanayama's law leaves when
+a goal swings sideways (its steering scales with the goal's speed). In a
+world the navigator drives the robots, so there ``v2`` runs as ``v1`` does.
 
 :func:`run_suite` runs every policy on every member
 (:func:`~frontview.experiments.compare.compare_policies`: the same generated
@@ -65,24 +70,29 @@ class SuiteMember:
 
 _BATTERY = {"battery_capacity": 150.0, "idle_power": 0.5, "sleep_power": 0.05}
 
+_V1 = (
+    SuiteMember("open-few-slow", {"n_cameras": 6, "n_targets": 3, "duration": 60.0}, 5,
+                ("open", "few", "slow")),
+    SuiteMember("open-few-fast", {"n_cameras": 6, "n_targets": 3, "duration": 60.0,
+                                  "target_speed": [0.12, 0.18]}, 5,
+                ("open", "few", "fast")),
+    SuiteMember("open-crowded", {"n_cameras": 200, "n_targets": 100, "arena": [12.0, 12.0],
+                                 "duration": 60.0}, 3, ("open", "crowded", "slow")),
+    SuiteMember("world-few", {"n_cameras": 6, "n_targets": 3, "n_obstacles": 3,
+                              "world": True, "duration": 60.0}, 3, ("world", "few", "slow")),
+    SuiteMember("world-crowded", {"n_cameras": 40, "n_targets": 20, "n_obstacles": 4,
+                                  "arena": [8.0, 8.0], "world": True, "duration": 40.0}, 2,
+                ("world", "crowded", "slow")),
+    SuiteMember("battery-open", {"n_cameras": 12, "n_targets": 6, "arena": [6.0, 6.0],
+                                 "duration": 400.0, **_BATTERY}, 20,
+                ("open", "few", "slow", "battery")),
+)
+
 SUITES: dict[str, tuple[SuiteMember, ...]] = {
-    "v1": (
-        SuiteMember("open-few-slow", {"n_cameras": 6, "n_targets": 3, "duration": 60.0}, 5,
-                    ("open", "few", "slow")),
-        SuiteMember("open-few-fast", {"n_cameras": 6, "n_targets": 3, "duration": 60.0,
-                                      "target_speed": [0.12, 0.18]}, 5,
-                    ("open", "few", "fast")),
-        SuiteMember("open-crowded", {"n_cameras": 200, "n_targets": 100, "arena": [12.0, 12.0],
-                                     "duration": 60.0}, 3, ("open", "crowded", "slow")),
-        SuiteMember("world-few", {"n_cameras": 6, "n_targets": 3, "n_obstacles": 3,
-                                  "world": True, "duration": 60.0}, 3, ("world", "few", "slow")),
-        SuiteMember("world-crowded", {"n_cameras": 40, "n_targets": 20, "n_obstacles": 4,
-                                      "arena": [8.0, 8.0], "world": True, "duration": 40.0}, 2,
-                    ("world", "crowded", "slow")),
-        SuiteMember("battery-open", {"n_cameras": 12, "n_targets": 6, "arena": [6.0, 6.0],
-                                     "duration": 400.0, **_BATTERY}, 20,
-                    ("open", "few", "slow", "battery")),
-    ),
+    "v1": _V1,
+    # v1's members, robots driven by the pursuit controller (see the module docstring)
+    "v2": tuple(SuiteMember(m.name, {**m.generator, "controller": "pursuit"}, m.seeds, m.tags)
+                for m in _V1),
 }
 """The released suites by name (the name is the version)."""
 
@@ -104,7 +114,7 @@ def suite_names() -> tuple[str, ...]:
     Examples
     --------
     >>> suite_names()
-    ('v1',)
+    ('v1', 'v2')
     """
     return tuple(sorted(SUITES))
 
@@ -124,7 +134,7 @@ def suite_members(name: str, *, only: Sequence[str] | None = None) -> tuple[Suit
     >>> suite_members("v0")
     Traceback (most recent call last):
     ...
-    frontview.errors.ParameterError: unknown suite 'v0' (choose from v1)
+    frontview.errors.ParameterError: unknown suite 'v0' (choose from v1, v2)
     """
     if name not in SUITES:
         raise ParameterError(f"unknown suite {name!r} (choose from {', '.join(suite_names())})")

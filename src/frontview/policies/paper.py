@@ -56,6 +56,21 @@ facing_slack : float or None
     2% at 0.3 rad) while eq. (1) is not, and the optimum of a random-walk
     target swings sideways with every turn of its heading. Default None (the
     optimum).
+orbit_step : float or None
+    Open plane only: a robot watching one target moves round it toward the
+    optimal bearing (or the ``facing_slack`` window) by at most this angle
+    per planning step, rad (in (0, pi]): its goal is on its own bearing from
+    the target, turned by at most ``orbit_step``, at the optimal distance.
+    When the optimum jumps round the target (a random walk reflected at a
+    wall faces about), the robot keeps eq. (1) at its peak and eq. (2) rises
+    on the way, instead of crossing the target at an evaluation near 0.
+    Default None (the goal is the optimum, or its ``facing_slack`` turn).
+standby : bool
+    Free robots wait where a served lone target's optimum would be if the
+    target turned round (:func:`standby_goals`, in a world a free point that
+    sees the target), one per target by least total travel, so a target that
+    turns about is handed to a robot already in front of it. Standing by
+    keeps those robots awake and driving; default False.
 
 Presets
 -------
@@ -72,6 +87,10 @@ Presets
   group formed at a score of 0.9 breaks after 6 s on average, and each
   shared camera costs a handoff when it forms and one when it breaks.
 * ``calm-open``: ``calm`` with ``facing_slack=0.5`` (open plane only).
+* ``frontal-open``: ``calm`` with ``facing_slack=0.15``, ``orbit_step=0.35``
+  and ``standby=true`` (open plane only); with the ``pursuit`` controller
+  (suite ``v2``) an efficiency above 0.9 on ``open-few-slow`` and
+  ``open-crowded``. Standby robots drive, so not for battery-limited teams.
 * ``endurance``: ``stable`` with a fine battery reserve (tiers of 10%, half
   a metre each), sleeping released robots and ``facing_slack=0.5`` (open
   plane only): the first battery runs out about 1.75 times later than with
@@ -88,6 +107,7 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
+from scipy.optimize import linear_sum_assignment
 
 from .._validate import FloatArray
 from ..errors import PlanningError
@@ -95,6 +115,7 @@ from ..scheduling import Plan, Planner
 from ..scheduling.assignment import ASSIGNMENT_RULES, make_assignment_rule
 from ..scheduling.grouping import as_targets
 from ..scheduling.memory import check_memory_fields
+from .base import TeamPlan
 from .context import PolicyContext
 from .registry import register_policy
 
@@ -106,6 +127,8 @@ PRESETS: dict[str, str] = {
     "calm": "paper:hysteresis_distance=0.3:group_hysteresis=0.5:group_patience=1000",
     "calm-open": ("paper:hysteresis_distance=0.3:group_hysteresis=0.5:group_patience=1000:"
                   "facing_slack=0.5"),
+    "frontal-open": ("paper:hysteresis_distance=0.3:group_hysteresis=0.5:group_patience=1000:"
+                     "facing_slack=0.15:orbit_step=0.35:standby=true"),
     "endurance": ("paper:hysteresis_distance=0.3:group_hysteresis=0.2:group_patience=10:"
                   "reserve=0.1:reserve_distance=0.5:sleep=true:facing_slack=0.5"),
 }
@@ -137,6 +160,8 @@ class PaperOptions:
     reserve_distance: float = 1.0
     sleep: bool = False
     facing_slack: float | None = None
+    orbit_step: float | None = None
+    standby: bool = False
 
     def __post_init__(self) -> None:
         if not isinstance(self.assignment, str) or self.assignment not in ASSIGNMENT_RULES:
@@ -183,6 +208,8 @@ class PaperPolicy(Planner):
     Options: ClassVar[type] = PaperOptions
 
     facing_slack: float | None = None
+    orbit_step: float | None = None
+    standby: bool = False
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -195,6 +222,12 @@ class PaperPolicy(Planner):
             if self.placer is not None:
                 raise PlanningError("PaperPolicy.facing_slack needs the open plane (no placer): "
                                     "a turned goal may not be free or see its target")
+        _check_orbit("PaperPolicy", self.orbit_step, "None")
+        if self.orbit_step is not None and self.placer is not None:
+            raise PlanningError("PaperPolicy.orbit_step needs the open plane (no placer): "
+                                "a turned goal may not be free or see its target")
+        if not isinstance(self.standby, bool):
+            raise PlanningError(f"PaperPolicy.standby must be true or false, got {self.standby!r}")
 
     @classmethod
     def from_context(cls, context: PolicyContext, options: Any) -> PaperPolicy:
@@ -206,9 +239,10 @@ class PaperPolicy(Planner):
         if options.reserve is not None and context.capacities is None:
             raise PlanningError("PaperOptions.reserve needs the robots' batteries "
                                 "(PolicyContext.capacities)")
-        if options.facing_slack is not None and context.placer is not None:
-            raise PlanningError("PaperOptions.facing_slack needs the open plane (the scenario "
-                                "has a world)")
+        for name in ("facing_slack", "orbit_step"):
+            if getattr(options, name) is not None and context.placer is not None:
+                raise PlanningError(f"PaperOptions.{name} needs the open plane (the scenario "
+                                    "has a world)")
         return cls(context.spec, threshold=options.threshold,
                    assignment=make_assignment_rule(options.assignment, **extra),
                    hysteresis=options.hysteresis,
@@ -218,7 +252,8 @@ class PaperPolicy(Planner):
                    lead_max=options.lead_max, robot_speed=context.max_speeds,
                    plan_dt=context.plan_dt, reserve=options.reserve,
                    reserve_distance=options.reserve_distance, capacity=context.capacities,
-                   sleep=options.sleep, facing_slack=options.facing_slack)
+                   sleep=options.sleep, facing_slack=options.facing_slack,
+                   orbit_step=options.orbit_step, standby=options.standby)
 
     def plan(
         self,
@@ -229,20 +264,35 @@ class PaperPolicy(Planner):
         energy_used: Any = None,
         previous: Plan | None = None,
     ) -> Plan:
-        """:meth:`Planner.plan`; with ``facing_slack``, single-target goals turned toward
-        their robots (:func:`slack_goals`)."""
+        """:meth:`Planner.plan`; with ``facing_slack`` or ``orbit_step``, single-target
+        goals turned toward their robots (:func:`slack_goals`); with ``standby``, a
+        :class:`~frontview.policies.base.TeamPlan` whose free robots wait behind the
+        served lone targets (:func:`standby_goals`)."""
         plan = super().plan(robots, targets, available=available, energy_used=energy_used,
                             previous=previous)
-        if self.facing_slack is None or not plan.groups:
+        if not plan.groups:
             return plan
-        goals = slack_goals(plan, np.asarray(robots, dtype=np.float64)[:, :2],
-                            as_targets(targets), float(self.facing_slack))
-        return dataclasses.replace(plan, goals=goals)
+        pos = np.asarray(robots, dtype=np.float64)[:, :2]
+        tgt = as_targets(targets)
+        if self.facing_slack is not None or self.orbit_step is not None:
+            goals = slack_goals(plan, pos, tgt, float(self.facing_slack or 0.0),
+                                orbit=self.orbit_step)
+            plan = dataclasses.replace(plan, goals=goals)
+        if not self.standby:
+            return plan
+        free = (np.ones(plan.n_robots, dtype=bool) if available is None
+                else np.asarray(available, dtype=bool))
+        hold = standby_goals(plan, pos, tgt, free, place=self._place)
+        return TeamPlan(**{f.name: getattr(plan, f.name) for f in dataclasses.fields(plan)
+                           if f.init}, hold=hold)
 
 
-def slack_goals(plan: Plan, robots: FloatArray, targets: FloatArray, slack: float) -> FloatArray:
+def slack_goals(plan: Plan, robots: FloatArray, targets: FloatArray, slack: float,
+                orbit: float | None = None) -> FloatArray:
     """``plan.goals`` with each served single-target goal turned about its target onto the
-    bearing of its robot, by at most ``slack`` rad (see ``facing_slack``).
+    bearing of its robot, by at most ``slack`` rad (see ``facing_slack``); with
+    ``orbit``, onto the robot's bearing turned toward that by at most ``orbit`` rad
+    (see ``orbit_step``).
 
     Examples
     --------
@@ -256,6 +306,13 @@ def slack_goals(plan: Plan, robots: FloatArray, targets: FloatArray, slack: floa
     array([[0.9589, 1.7552]])
     >>> slack_goals(p, np.array([[0.1, 2.0]]), np.array([[0.0, 0.0, np.pi / 2]]), 0.5).round(4)
     array([[0.0999, 1.9975]])
+
+    A robot at (2, -2), 135 degrees round from the optimum, orbits: its goal is
+    on its own bearing (-45 degrees) turned 0.5 rad toward the optimum:
+
+    >>> slack_goals(p, np.array([[2.0, -2.0]]), np.array([[0.0, 0.0, np.pi / 2]]), 0.0,
+    ...             orbit=0.5).round(4)
+    array([[ 1.9191, -0.5631]])
     """
     goals = np.array(plan.goals, dtype=np.float64, copy=True)
     sizes = np.fromiter((len(g) for g in plan.groups), dtype=np.int64, count=len(plan.groups))
@@ -271,8 +328,62 @@ def slack_goals(plan: Plan, robots: FloatArray, targets: FloatArray, slack: floa
     # a robot on its target has no bearing: keep the optimum
     off = np.where(np.hypot(bearing[:, 0], bearing[:, 1]) > 0, off, 0.0)
     turn = best + np.clip(off, -slack, slack)
+    if orbit is not None:
+        # from the robot's own bearing, at most ``orbit`` toward the slack window
+        turn = best + off - np.clip(off - np.clip(off, -slack, slack), -orbit, orbit)
     goals[rows] = tgt + radius[:, None] * np.column_stack([np.cos(turn), np.sin(turn)])
     return goals
+
+
+def standby_goals(plan: Plan, robots: FloatArray, targets: FloatArray, available: Any, *,
+                  place: Any) -> FloatArray:
+    """Goals of the free robots: each at the optimum of a served lone target turned round.
+
+    A served single-target group gets at most one spare robot, by least total
+    travel (:func:`scipy.optimize.linear_sum_assignment`; spares left over, or
+    groups left without one, when the counts differ). The spot is eq. (4) for
+    the target with its heading turned by pi, from ``place`` (a ``(B, n, 3) ->``
+    :class:`~frontview.placement.PlacementBatch` function: the planner's own,
+    so in a world it is free and sees the target).
+
+    Returns
+    -------
+    ndarray, shape (M, 2)
+        A :class:`~frontview.policies.base.TeamPlan` ``hold``: the spares' spots,
+        NaN for every other robot.
+
+    Examples
+    --------
+    A target at the origin facing +y, served by robot 0: the free robot 2
+    waits 0.6 m behind it, robot 1 (unavailable) gets nothing:
+
+    >>> from frontview import ViewSpec
+    >>> from frontview.placement import optimal_positions
+    >>> p = Plan(groups=((0,),), goals=[[0.0, 0.6]], scores=[1.0], unique=[True],
+    ...          assignment=[0], n_robots=3, n_targets=1)
+    >>> place = lambda g: optimal_positions(g, ViewSpec(0.6, 0.12))
+    >>> standby_goals(p, np.zeros((3, 2)), np.array([[0.0, 0.0, np.pi / 2]]),
+    ...               np.array([True, False, True]), place=place).round(6) + 0.0
+    array([[ nan,  nan],
+           [ nan,  nan],
+           [ 0. , -0.6]])
+    """
+    hold = np.full((plan.n_robots, 2), np.nan)
+    free = np.array(available, dtype=bool, copy=True)
+    free[plan.assignment[plan.assignment >= 0]] = False
+    spares = np.flatnonzero(free)
+    sizes = np.fromiter((len(g) for g in plan.groups), dtype=np.int64, count=len(plan.groups))
+    rows = np.flatnonzero((sizes == 1) & (plan.assignment >= 0))
+    if spares.size == 0 or rows.size == 0:
+        return hold
+    turned = np.array(targets[[plan.groups[i][0] for i in rows]], dtype=np.float64)
+    turned[:, 2] += math.pi
+    spots = np.asarray(place(turned[:, None, :]).positions, dtype=np.float64)
+    cost = np.hypot(robots[spares, None, 0] - spots[None, :, 0],
+                    robots[spares, None, 1] - spots[None, :, 1])
+    r, c = linear_sum_assignment(cost)
+    hold[spares[r]] = spots[c]
+    return hold
 
 
 def _check_memory(options: PaperOptions) -> None:
@@ -286,3 +397,14 @@ def _check_memory(options: PaperOptions) -> None:
     fs = options.facing_slack
     if fs is not None and not (number(fs) and 0.0 <= fs <= 0.5 * math.pi):
         raise PlanningError(f"PaperOptions.facing_slack must be in [0, pi/2] or null, got {fs!r}")
+    _check_orbit("PaperOptions", options.orbit_step, "null")
+    if not isinstance(options.standby, bool):
+        raise PlanningError(f"PaperOptions.standby must be true or false, got {options.standby!r}")
+
+
+def _check_orbit(owner: str, value: Any, none: str) -> None:
+    if value is None:
+        return
+    if (not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value)
+            or not 0.0 < value <= math.pi):
+        raise PlanningError(f"{owner}.orbit_step must be in (0, pi] or {none}, got {value!r}")
