@@ -128,17 +128,26 @@ def test_orbit_and_standby_validation(options, match):
         make_policy("paper", CTX, **options)
 
 
-def test_policy_fields_are_checked_and_orbit_needs_the_open_plane():
+def test_policy_fields_are_checked():
     with pytest.raises(PlanningError, match=r"PaperPolicy.orbit_step must be in \(0, pi\]"):
         PaperPolicy(SPEC, orbit_step=-1.0)
     with pytest.raises(PlanningError, match=r"PaperPolicy.standby must be true or false"):
         PaperPolicy(SPEC, standby=1)
-    with pytest.raises(PlanningError, match=r"PaperPolicy\.orbit_step needs the open plane"):
-        PaperPolicy(SPEC, orbit_step=0.3, placer=lambda *a, **k: None)
-    world = Region(boundary=[[0, 0], [4, 0], [4, 4], [0, 4]])
-    ctx = PolicyContext(spec=SPEC, world=world)
-    with pytest.raises(PlanningError, match=r"PaperOptions\.orbit_step needs the open plane"):
-        make_policy("paper", ctx, orbit_step=0.3)
+
+
+def test_in_a_world_an_orbit_goal_behind_a_wall_stays_at_the_optimum():
+    # target at (2, 1) facing +y (optimum (2, 1.6)); the robot at (2.6, 1) bears 90 degrees
+    # off, so a step of 0.5 rad puts its goal on the bearing 0.5 rad, inside the box
+    robots = [[2.6, 1.0, 0.0]]
+    target = [[2.0, 1.0, np.pi / 2]]
+    step = 0.5
+    want = np.array([2.0, 1.0]) + 0.6 * np.array([np.cos(step), np.sin(step)])
+    box = [[2.3, 1.2], [2.8, 1.2], [2.8, 1.6], [2.3, 1.6]]
+    for obstacles, expected in (([], want), ([box], [2.0, 1.6])):
+        world = Region(boundary=[[0, 0], [4, 0], [4, 4], [0, 4]], obstacles=obstacles)
+        ctx = PolicyContext(spec=SPEC, world=world)
+        goal = make_policy("paper", ctx, orbit_step=step).plan(robots, target).goals[0]
+        assert goal == pytest.approx(expected, abs=1e-6)
 
 
 def _reversing_scenario(policy):

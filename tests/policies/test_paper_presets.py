@@ -111,18 +111,28 @@ def test_facing_slack_validation(options, match):
         make_options("paper", options)
 
 
-def test_facing_slack_needs_the_open_plane():
+def test_facing_slack_in_a_world_keeps_only_turns_that_are_free_and_see_the_target():
     from frontview.policies.paper import PaperPolicy
+    from frontview.world import Region
 
     with pytest.raises(PlanningError, match=r"PaperPolicy.facing_slack must be in \[0, pi/2\]"):
         PaperPolicy(SPEC, facing_slack=float("nan"))
-    with pytest.raises(PlanningError, match=r"PaperPolicy\.facing_slack needs the open plane"):
-        PaperPolicy(SPEC, facing_slack=0.3, placer=lambda *a, **k: None)
-    from frontview.world import Region
-
-    world_ctx = PolicyContext(spec=SPEC, world=Region(boundary=[[0, 0], [5, 0], [5, 5], [0, 5]]))
-    with pytest.raises(PlanningError, match=r"PaperOptions\.facing_slack needs the open plane"):
-        make_policy("paper", world_ctx, facing_slack=0.3)
+    # a target at (5, 3) facing +y: optimum (5, 5); a robot at 45 degrees to its right
+    # would have its goal turned 0.5 rad toward (7, 5)
+    robots = [[7.0, 5.0, 0.0]]
+    target = [[5.0, 3.0, np.pi / 2]]
+    open_goal = make_policy("paper", CTX, facing_slack=0.5).plan(robots, target).goals[0]
+    turned = 3.0 + 2.0 * np.array([np.sin(0.5), np.cos(0.5)]) + [2.0, 0.0]
+    assert open_goal == pytest.approx(turned)
+    free = Region(boundary=[[0, 0], [10, 0], [10, 10], [0, 10]])
+    box = [[5.6, 4.4], [6.6, 4.4], [6.6, 5.4], [5.6, 5.4]]  # round the turned goal only
+    blocked = Region(boundary=[[0, 0], [10, 0], [10, 10], [0, 10]], obstacles=[box])
+    goals = {}
+    for name, world in (("free", free), ("blocked", blocked)):
+        ctx = PolicyContext(spec=SPEC, world=world)
+        goals[name] = make_policy("paper", ctx, facing_slack=0.5).plan(robots, target).goals[0]
+    assert goals["free"] == pytest.approx(turned, abs=1e-6)
+    assert goals["blocked"] == pytest.approx([5.0, 5.0], abs=1e-6)  # the optimum, free
 
 
 def test_a_preset_name_is_a_policy_spec_and_takes_further_options():
@@ -143,5 +153,5 @@ def test_an_unknown_policy_name_lists_the_presets_too():
 
     with pytest.raises(UnknownNameError, match=r"unknown policy 'calmer' \(choose from acmommt, "
                        r"nearest, paper, static, or a preset of paper: calm, calm-open, "
-                       r"endurance, frontal-open, stable\)"):
+                       r"endurance, frontal, stable\)"):
         parse_policy_spec("calmer")

@@ -32,7 +32,7 @@ CONTEXT = PolicyContext(spec=SPEC, robots=START, targets=MODELS, duration=4.0, p
 # every registered policy, and the paper's with each of its other assignment rules
 # (the former "hungarian" and "energy" policies), and the preset whose plans are TeamPlans
 VARIANTS = [*policy_names(), "paper:assignment=hungarian", "paper:assignment=energy",
-            "frontal-open"]
+            "frontal"]
 
 
 def build(variant):

@@ -48,23 +48,25 @@ sleep : bool
     Released robots turn their camera off (the battery's ``sleep_power``);
     default False.
 facing_slack : float or None
-    Open plane only: a robot watching one target keeps its bearing from the
+    A robot watching one target keeps its bearing from the
     target while that is within this angle, rad (in [0, pi/2]), of the
     optimal one, and only its distance is corrected: its goal is the optimum
     turned about the target onto the nearest bearing within the slack. Eq. (2)
     is flat at its optimum (an angle ``e`` off costs ``(1 - cos e) / 2``:
     2% at 0.3 rad) while eq. (1) is not, and the optimum of a random-walk
-    target swings sideways with every turn of its heading. Default None (the
-    optimum).
+    target swings sideways with every turn of its heading. In a world, a
+    turned goal that is not free or does not see its target is left at the
+    optimum (which is). Default None (the optimum).
 orbit_step : float or None
-    Open plane only: a robot watching one target moves round it toward the
+    A robot watching one target moves round it toward the
     optimal bearing (or the ``facing_slack`` window) by at most this angle
     per planning step, rad (in (0, pi]): its goal is on its own bearing from
     the target, turned by at most ``orbit_step``, at the optimal distance.
     When the optimum jumps round the target (a random walk reflected at a
     wall faces about), the robot keeps eq. (1) at its peak and eq. (2) rises
-    on the way, instead of crossing the target at an evaluation near 0.
-    Default None (the goal is the optimum, or its ``facing_slack`` turn).
+    on the way, instead of crossing the target at an evaluation near 0. In a
+    world as for ``facing_slack``. Default None (the goal is the optimum, or
+    its ``facing_slack`` turn).
 standby : bool
     Free robots wait where a served lone target's optimum would be if the
     target turned round (:func:`standby_goals`, in a world a free point that
@@ -86,14 +88,16 @@ Presets
   96 against 67). Shared cameras are what churn: on random-walk targets a
   group formed at a score of 0.9 breaks after 6 s on average, and each
   shared camera costs a handoff when it forms and one when it breaks.
-* ``calm-open``: ``calm`` with ``facing_slack=0.5`` (open plane only).
-* ``frontal-open``: ``calm`` with ``facing_slack=0.15``, ``orbit_step=0.35``
-  and ``standby=true`` (open plane only); with the ``pursuit`` controller
-  (suite ``v2``) an efficiency above 0.9 on ``open-few-slow`` and
-  ``open-crowded``. Standby robots drive, so not for battery-limited teams.
+* ``calm-open``: ``calm`` with ``facing_slack=0.5`` (measured in the open
+  plane).
+* ``frontal``: ``calm`` with ``facing_slack=0.15``, ``orbit_step=0.35`` and
+  ``standby=true``: on suite ``v2`` (the ``pursuit`` controller) an
+  efficiency of about 0.92 on ``open-few-slow``, 0.94 on ``open-crowded``
+  and 0.9 on ``world-crowded``, at the highest mean evaluation. Standby
+  robots stay awake and drive (about 1.5 times the paper's energy), so it is
+  not for battery-limited teams.
 * ``endurance``: ``stable`` with a fine battery reserve (tiers of 10%, half
-  a metre each), sleeping released robots and ``facing_slack=0.5`` (open
-  plane only): the first battery runs out about 1.75 times later than with
+  a metre each), sleeping released robots and ``facing_slack=0.5``: the first battery runs out about 1.75 times later than with
   closest-robot assignment (``nearest:sleep=true``), at a higher mean
   evaluation, because robots drive less.
 """
@@ -127,8 +131,8 @@ PRESETS: dict[str, str] = {
     "calm": "paper:hysteresis_distance=0.3:group_hysteresis=0.5:group_patience=1000",
     "calm-open": ("paper:hysteresis_distance=0.3:group_hysteresis=0.5:group_patience=1000:"
                   "facing_slack=0.5"),
-    "frontal-open": ("paper:hysteresis_distance=0.3:group_hysteresis=0.5:group_patience=1000:"
-                     "facing_slack=0.15:orbit_step=0.35:standby=true"),
+    "frontal": ("paper:hysteresis_distance=0.3:group_hysteresis=0.5:group_patience=1000:"
+                "facing_slack=0.15:orbit_step=0.35:standby=true"),
     "endurance": ("paper:hysteresis_distance=0.3:group_hysteresis=0.2:group_patience=10:"
                   "reserve=0.1:reserve_distance=0.5:sleep=true:facing_slack=0.5"),
 }
@@ -210,6 +214,8 @@ class PaperPolicy(Planner):
     facing_slack: float | None = None
     orbit_step: float | None = None
     standby: bool = False
+    region: Any = None
+    region_clearance: float = 0.0
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -219,13 +225,7 @@ class PaperPolicy(Planner):
                     or not 0.0 <= fs <= 0.5 * math.pi):
                 raise PlanningError(f"PaperPolicy.facing_slack must be in [0, pi/2] or None, "
                                     f"got {fs!r}")
-            if self.placer is not None:
-                raise PlanningError("PaperPolicy.facing_slack needs the open plane (no placer): "
-                                    "a turned goal may not be free or see its target")
         _check_orbit("PaperPolicy", self.orbit_step, "None")
-        if self.orbit_step is not None and self.placer is not None:
-            raise PlanningError("PaperPolicy.orbit_step needs the open plane (no placer): "
-                                "a turned goal may not be free or see its target")
         if not isinstance(self.standby, bool):
             raise PlanningError(f"PaperPolicy.standby must be true or false, got {self.standby!r}")
 
@@ -239,10 +239,6 @@ class PaperPolicy(Planner):
         if options.reserve is not None and context.capacities is None:
             raise PlanningError("PaperOptions.reserve needs the robots' batteries "
                                 "(PolicyContext.capacities)")
-        for name in ("facing_slack", "orbit_step"):
-            if getattr(options, name) is not None and context.placer is not None:
-                raise PlanningError(f"PaperOptions.{name} needs the open plane (the scenario "
-                                    "has a world)")
         return cls(context.spec, threshold=options.threshold,
                    assignment=make_assignment_rule(options.assignment, **extra),
                    hysteresis=options.hysteresis,
@@ -253,7 +249,8 @@ class PaperPolicy(Planner):
                    plan_dt=context.plan_dt, reserve=options.reserve,
                    reserve_distance=options.reserve_distance, capacity=context.capacities,
                    sleep=options.sleep, facing_slack=options.facing_slack,
-                   orbit_step=options.orbit_step, standby=options.standby)
+                   orbit_step=options.orbit_step, standby=options.standby,
+                   region=context.world, region_clearance=context.clearance)
 
     def plan(
         self,
@@ -277,6 +274,9 @@ class PaperPolicy(Planner):
         if self.facing_slack is not None or self.orbit_step is not None:
             goals = slack_goals(plan, pos, tgt, float(self.facing_slack or 0.0),
                                 orbit=self.orbit_step)
+            if self.region is not None:
+                goals = _keep_placeable(plan, goals, tgt, self.spec, self.region,
+                                        self.region_clearance)
             plan = dataclasses.replace(plan, goals=goals)
         if not self.standby:
             return plan
@@ -333,6 +333,22 @@ def slack_goals(plan: Plan, robots: FloatArray, targets: FloatArray, slack: floa
         turn = best + off - np.clip(off - np.clip(off, -slack, slack), -orbit, orbit)
     goals[rows] = tgt + radius[:, None] * np.column_stack([np.cos(turn), np.sin(turn)])
     return goals
+
+
+def _keep_placeable(plan: Plan, goals: FloatArray, targets: FloatArray, spec: Any,
+                    region: Any, clearance: float) -> FloatArray:
+    """``goals`` where they are free and see their group; the plan's own elsewhere."""
+    from ..world.visibility import evaluate_visible
+
+    moved = np.flatnonzero(np.any(goals != plan.goals, axis=1))
+    if moved.size == 0:
+        return goals
+    out = goals.copy()
+    who = np.array([plan.groups[i][0] for i in moved])  # turned goals serve one target
+    ok = np.asarray(region.is_free(goals[moved], clearance=clearance), dtype=bool)
+    ok &= np.asarray(evaluate_visible(goals[moved], targets[who], spec, region)) > 0
+    out[moved[~ok]] = plan.goals[moved[~ok]]
+    return out
 
 
 def standby_goals(plan: Plan, robots: FloatArray, targets: FloatArray, available: Any, *,
