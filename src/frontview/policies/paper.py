@@ -97,9 +97,10 @@ Presets
   robots stay awake and drive (about 1.5 times the paper's energy), so it is
   not for battery-limited teams.
 * ``endurance``: ``stable`` with a fine battery reserve (tiers of 10%, half
-  a metre each), sleeping released robots and ``facing_slack=0.5``: the first battery runs out about 1.75 times later than with
-  closest-robot assignment (``nearest:sleep=true``), at a higher mean
-  evaluation, because robots drive less.
+  a metre each), sleeping released robots and ``facing_slack=0.5``: the first
+  battery runs out about 1.75 times later than with closest-robot assignment
+  (``nearest:sleep=true``), at a higher mean evaluation, because robots
+  drive less.
 """
 
 from __future__ import annotations
