@@ -90,12 +90,15 @@ Presets
   shared camera costs a handoff when it forms and one when it breaks.
 * ``calm-open``: ``calm`` with ``facing_slack=0.5`` (measured in the open
   plane).
-* ``frontal``: ``calm`` with ``facing_slack=0.15``, ``orbit_step=0.35`` and
-  ``standby=true``: on suite ``v2`` (the ``pursuit`` controller) an
-  efficiency of about 0.92 on ``open-few-slow``, 0.94 on ``open-crowded``
-  and 0.9 on ``world-crowded``, at the highest mean evaluation. Standby
+* ``frontal``: a camera per target (``threshold=0.95``: only near-perfect
+  shared views; held groups never merge), with ``facing_slack=0.15``,
+  ``orbit_step=0.35`` and ``standby=true``: on suite ``v2`` (the ``pursuit``
+  controller) an efficiency of about 0.92 on ``open-few-slow``, 0.94 on
+  ``open-crowded`` and 0.9 on the world members, at the highest mean
+  evaluation. It uses about as many cameras as ``nearest``, and standby
   robots stay awake and drive (about 1.5 times the paper's energy), so it is
-  not for battery-limited teams.
+  not for battery-limited teams. With ``threshold`` this high, the trace's
+  coverage counts only views of 0.95 and more.
 * ``endurance``: ``stable`` with a fine battery reserve (tiers of 10%, half
   a metre each), sleeping released robots and ``facing_slack=0.5``: the first
   battery runs out about 1.75 times later than with closest-robot assignment
@@ -132,8 +135,8 @@ PRESETS: dict[str, str] = {
     "calm": "paper:hysteresis_distance=0.3:group_hysteresis=0.5:group_patience=1000",
     "calm-open": ("paper:hysteresis_distance=0.3:group_hysteresis=0.5:group_patience=1000:"
                   "facing_slack=0.5"),
-    "frontal": ("paper:hysteresis_distance=0.3:group_hysteresis=0.5:group_patience=1000:"
-                "facing_slack=0.15:orbit_step=0.35:standby=true"),
+    "frontal": ("paper:threshold=0.95:hysteresis_distance=0.3:group_hysteresis=0.05:"
+                "group_patience=1000:facing_slack=0.15:orbit_step=0.35:standby=true"),
     "endurance": ("paper:hysteresis_distance=0.3:group_hysteresis=0.2:group_patience=10:"
                   "reserve=0.1:reserve_distance=0.5:sleep=true:facing_slack=0.5"),
 }
