@@ -123,6 +123,7 @@ from ..scheduling import Plan, Planner
 from ..scheduling.assignment import ASSIGNMENT_RULES, make_assignment_rule
 from ..scheduling.grouping import as_targets
 from ..scheduling.memory import check_memory_fields
+from ..world.visibility import evaluate_visible
 from .base import TeamPlan
 from .context import PolicyContext
 from .registry import register_policy
@@ -201,6 +202,12 @@ class PaperOptions:
 @dataclass(frozen=True, kw_only=True)
 class PaperPolicy(Planner):
     """The paper's scheduler as a registered policy: a :class:`~frontview.scheduling.Planner`.
+
+    Besides the planner's fields: ``facing_slack``, ``orbit_step`` and
+    ``standby`` (the options of the module docstring), and ``region`` and
+    ``region_clearance``, the world (a :class:`~frontview.world.Region`, or
+    None for the open plane) and robot clearance that turned goals are
+    checked against (:meth:`from_context` sets them).
 
     Examples
     --------
@@ -342,8 +349,6 @@ def slack_goals(plan: Plan, robots: FloatArray, targets: FloatArray, slack: floa
 def _keep_placeable(plan: Plan, goals: FloatArray, targets: FloatArray, spec: Any,
                     region: Any, clearance: float) -> FloatArray:
     """``goals`` where they are free and see their group; the plan's own elsewhere."""
-    from ..world.visibility import evaluate_visible
-
     moved = np.flatnonzero(np.any(goals != plan.goals, axis=1))
     if moved.size == 0:
         return goals
