@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -10,6 +11,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from frontview import ViewSpec
+from frontview.dynamics.battery import Battery
 from frontview.errors import PlanningError
 from frontview.placement import optimal_positions
 from frontview.policies import PolicyContext, make_policy
@@ -185,3 +187,25 @@ def test_over_a_turn_about_standby_hands_over_and_orbit_drives_round():
     assert runs["orbit"][0] > runs["plain"][0] + 0.1
     assert runs["standby"][2] == {1}
     assert runs["standby"][0] > 0.9
+
+
+def test_a_standby_robot_keeps_its_camera_off_when_released_robots_sleep():
+    # the turn-about scene with a battery that sleeps: robot 1 drives behind the target with
+    # its camera off (the sleep power instead of the idle power), and drives the same way
+    kind, options = split_policy_spec(PRESETS["calm"])
+    traces = {}
+    for sleep in (False, True):
+        doc = _reversing_scenario({"kind": kind, **options, "standby": True, "sleep": sleep})
+        doc = dataclasses.replace(doc, robots=tuple(
+            dataclasses.replace(r, battery=Battery(idle_power=0.5, sleep_power=0.05))
+            for r in doc.robots))
+        traces[sleep] = simulate(doc)
+    awake, asleep = traces[False], traces[True]
+    np.testing.assert_array_equal(awake.robots, asleep.robots)
+    # the walk out: robot 0 serves (awake in both runs), robot 1 waits behind
+    win = (awake.t >= 8.0) & (awake.t <= 14.0)
+    assert set(awake.observer[win, 0].tolist()) == {0}
+    # every step of dt = 0.05 s, robot 1 saves (0.5 - 0.05) W * 0.05 s; robot 0 nothing
+    saved = np.diff(awake.energy[win] - asleep.energy[win], axis=0)
+    assert saved[:, 1] == pytest.approx(np.full(len(saved), 0.45 * 0.05), rel=1e-9)
+    np.testing.assert_array_equal(saved[:, 0], 0.0)

@@ -821,10 +821,17 @@ class Simulation:
             self._goals = goals
 
     def _asleep(self, goals: FloatArray) -> Any:
-        """Robots asleep this step: released (no goal) by a plan that puts them to sleep."""
-        if self.battery.sleep_power is None or not getattr(self._plan, "sleep_released", False):
+        """Robots asleep this step (camera off), when the plan puts its released robots to
+        sleep: those with no goal, and those it sends to a spot of their own
+        (``TeamPlan.hold``: a standby robot), while they drive there and wait."""
+        plan = self._plan
+        if self.battery.sleep_power is None or not getattr(plan, "sleep_released", False):
             return None
-        return np.isnan(goals[:, 0])
+        idle = np.isnan(goals[:, 0])
+        if getattr(plan, "hold", None) is None or not plan.released:
+            return idle
+        idle[list(plan.released)] = True
+        return idle
 
     def _goal_velocities(self, estimate: FloatArray, last: FloatArray | None) -> FloatArray:
         """Mean velocity of each robot's targets over the last ``dT`` (0 at the first plan)."""
