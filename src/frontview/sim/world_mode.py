@@ -68,6 +68,7 @@ from ..world.avoidance import step_is_safe
 from ..world.navigation import NavigationParams, Navigator
 from ..world.occupancy import OccupancyMap
 from ..world.region import Region
+from .give_way import give_way
 from .keep_clear import arc_hull
 from .team import Team
 
@@ -106,6 +107,7 @@ class WorldDriver:
     ) -> None:
         m = len(poses)
         self.world, self.spec, self.idle = world, spec, idle
+        self.limits = limits
         self.vmax = np.broadcast_to(np.asarray(limits.max_speed, dtype=float), (m,)).copy()
         self.turn_rate = np.broadcast_to(
             np.asarray(limits.max_turn_rate, dtype=float), (m,)
@@ -267,6 +269,8 @@ class WorldDriver:
         v[~alive] = 0.0
         self.navigator.velocities[~alive] = 0.0
         command = team.to_velocity(view, v, dt)
+        if movers is not None and len(movers[0]):
+            command = self._give_way(view, command, v, alive, override, team, movers, dt)
         check = ~team.exact_velocity
         if override is not None:
             rows = ~np.isnan(override[:, 0])
@@ -275,29 +279,53 @@ class WorldDriver:
         out, moved, turned = team.step(state, command, dt, ~alive)
         if check.any():
             if believed is None:
-                out, moved, turned = self._emergency_stops(state, out, moved, turned, check, dt,
-                                                           movers)
+                out, moved, turned, _, _ = self._emergency_stops(state, out, moved, turned,
+                                                                 check, dt, movers)
                 self.navigator.velocities = (out[:, :2] - p) / dt
             else:  # the robots check the step they predict from their beliefs
                 predicted, _, _ = team.step(view, command, dt, ~alive)
-                stopped, _, _ = self._emergency_stops(view, predicted, moved, turned, check, dt,
-                                                      movers)
-                stop = np.all(stopped[:, :3] == view[:, :3], axis=1) & ~np.all(
-                    predicted[:, :3] == view[:, :3], axis=1)
+                _, _, _, stop, spin = self._emergency_stops(view, predicted, moved, turned,
+                                                            check, dt, movers)
+                stop &= ~np.all(predicted[:, :3] == view[:, :3], axis=1)
+                spin &= stop
                 if stop.any():
                     out = out.copy()
-                    out[stop, :3] = state[stop, :3]
-                    out[stop, 3:] = 0.0
-                    moved, turned = np.where(stop, 0.0, moved), np.where(stop, 0.0, turned)
+                    halt = stop & ~spin
+                    out[halt, :3] = state[halt, :3]
+                    out[halt, 3:] = 0.0
+                    out[spin, :2] = state[spin, :2]  # the turn on the spot goes on
+                    out[spin, 3] = 0.0
+                    moved, turned = np.where(stop, 0.0, moved), np.where(halt, 0.0, turned)
                 self.navigator.velocities = np.where(stop[:, None], 0.0, (predicted[:, :2] - p)
                                                      / dt)
         return out, moved, turned
 
+    def _give_way(
+        self, view: FloatArray, command: FloatArray, v: FloatArray, alive: np.ndarray,
+        override: FloatArray | None, team: Team, movers: Any, dt: float,
+    ) -> FloatArray:
+        """Unicycle commands that give way to the movers (:func:`~frontview.sim.give_way`)."""
+        rows = alive & (np.asarray(team.kinds) == "unicycle")
+        if override is not None:
+            rows &= np.isnan(override[:, 0])
+        if not rows.any():
+            return command
+        q, u = np.asarray(movers[0], dtype=float), np.asarray(movers[1], dtype=float)
+        rk = np.broadcast_to(np.asarray(movers[2], dtype=float), (len(q),))
+        return give_way(view, command, v, np.flatnonzero(rows), self.limits, self.world,
+                        self.params.radius, view[:, :2], self.vmax, (q, u, rk), dt)
+
     def _emergency_stops(
         self, state: FloatArray, out: FloatArray, moved: FloatArray, turned: FloatArray,
         check: np.ndarray, dt: float, movers: Any = None,
-    ) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """Robots ``check`` whose step leaves their step-safety set stay put, speeds zero."""
+    ) -> tuple[FloatArray, FloatArray, FloatArray, np.ndarray, np.ndarray]:
+        """Robots ``check`` whose step leaves their step-safety set stay put, speeds zero.
+
+        Among people (``movers``), a stopped robot still turns on the spot as its step
+        did (a rotation does not move its disc; a robot frozen facing a wall could
+        never turn clear of it). Returns the new states, distances and turns, which
+        robots stopped and which of them turn on the spot.
+        """
         p = state[:, :2]
         points = arc_hull(state, out)
         dtheta = np.remainder(out[:, 2] - state[:, 2] + math.pi, _TWO_PI) - math.pi
@@ -322,13 +350,19 @@ class WorldDriver:
                     p[near], np.repeat(p[near][:, None], 2, axis=1), self.params.radius,
                     self.vmax[near], None, dt=dt, movers=movers)).sum())
                 stop[np.flatnonzero(near)[stay]] = True
+        spin = np.zeros(len(p), dtype=bool)
         if not stop.any():
-            return out, moved, turned
+            return out, moved, turned, stop, spin
         self.emergency_stops += int(stop.sum())
+        if movers is not None and len(movers[0]):
+            spin = stop & (np.abs(dtheta) < math.pi)
+        halt = stop & ~spin
         out = out.copy()
-        out[stop, :3] = state[stop, :3]
-        out[stop, 3:] = 0.0
-        return out, np.where(stop, 0.0, moved), np.where(stop, 0.0, turned)
+        out[halt, :3] = state[halt, :3]
+        out[halt, 3:] = 0.0
+        out[spin, :2] = state[spin, :2]
+        out[spin, 3] = 0.0
+        return out, np.where(stop, 0.0, moved), np.where(halt, 0.0, turned), stop, spin
 
 
 def _gap(points: FloatArray, centres: FloatArray) -> FloatArray:

@@ -1,0 +1,228 @@
+"""Unicycles giving way to people in a world: commands picked from the reachable set.
+
+A unicycle tracks the navigator's planar velocity with the heading law of
+:func:`frontview.bodies.track_velocity`: it never reverses, it turns only
+towards the reference, and an emergency stop froze it where it was. Giving
+way to a person that walks on, this could pin it against a wall facing into
+it, and the person walked into it (issue 16).
+
+:func:`give_way` replaces the command of a unicycle only when the step it
+would make, held for a short horizon, brings it closer to a mover (a person,
+moving straight at its velocity) than the mover's disc allows. Then it tries a
+fixed set of commands over the unicycle's whole range (forward, reverse,
+standing, turning either way, turning in place), moves each through the
+unicycle's own dynamics (:func:`frontview.dynamics.unicycle_step`: the speed
+and turn limits, the acceleration ramps) over the horizon, and keeps those
+whose first step lies in the step-safety set of walls and robots (the check
+:meth:`~frontview.sim.world_mode.WorldDriver.step` makes afterwards). Among
+them it takes the command of least worst violation of the movers' discs and of
+the walls over the horizon (the first step against the movers' step-safety
+half-planes, as :func:`frontview.world.step_is_safe`; later samples against
+the discs themselves), then, on ties, the one that ends nearest to where the
+reference leads and keeps a margin off the walls. Robots that are not
+threatened keep their command bit for bit.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .._validate import FloatArray
+from ..bodies.unicycle import HEADING_GAIN, track_velocity
+from ..dynamics.unicycle import UnicycleLimits, unicycle_step
+from ..world._geometry import closest_points_on_segments
+from ..world.region import Region
+from .keep_clear import arc_hull
+
+__all__ = ["HORIZON", "WALL_MARGIN", "give_way"]
+
+HORIZON = 1.5
+"""Seconds over which a command is held and its consequences looked at."""
+WALL_MARGIN = 0.1
+"""Metres beyond the robot's radius kept off walls while giving way (room to turn and
+reverse)."""
+_SAMPLE = 0.1  # s between the horizon's samples after the first step
+_SPEEDS = (0.5, 1.0)  # candidate speeds, fractions of max_speed
+_DIRECTIONS = 16  # candidate directions, evenly round the circle
+_TIE = 1e-9  # violations this close count as equal (m)
+_TWO_PI = 2.0 * math.pi
+
+
+def give_way(
+    state: FloatArray, command: FloatArray, reference: FloatArray, rows: np.ndarray,
+    limits: UnicycleLimits, world: Region | None, radius: float, positions: FloatArray,
+    max_speed: FloatArray, movers: tuple[FloatArray, FloatArray, FloatArray], dt: float,
+    *, horizon: float = HORIZON,
+) -> FloatArray:
+    """Commands of the unicycles ``rows``, changed where they would run into a mover.
+
+    Parameters
+    ----------
+    state : ndarray, shape (M, 5)
+        The body states the robots decide on.
+    command : ndarray, shape (M, 2)
+        The tracking commands ``(v, omega)``.
+    reference : ndarray, shape (M, 2)
+        The navigator's planar velocities.
+    rows : ndarray of int
+        The unicycles that may give way (alive, not overridden).
+    limits : UnicycleLimits
+        The team's (stacked or shared) limits.
+    world : Region or None
+    radius : float
+        The robots' radius, m.
+    positions : ndarray, shape (M, 2)
+        Every robot's position (the others' discs, for the step-safety check).
+    max_speed : ndarray, shape (M,)
+    movers : tuple
+        ``(positions (K, 2), velocities (K, 2), radius (K,))``, validated.
+    dt : float
+        The simulation step, s.
+    horizon : float, optional
+        Seconds ahead that are looked at (>= dt).
+
+    Returns
+    -------
+    ndarray, shape (M, 2)
+        ``command`` with some of the ``rows`` replaced (a new array only then).
+    """
+    q, u, rk = movers
+    if not len(rows) or not len(q):
+        return command
+    p = state[rows, :2]
+    reach = radius + rk[None, :] + (max_speed[rows, None] + np.hypot(u[:, 0], u[:, 1])) * horizon
+    gap = np.hypot(p[:, None, 0] - q[None, :, 0], p[:, None, 1] - q[None, :, 1])
+    rows = rows[(gap < reach).any(axis=1)]
+    if not len(rows):
+        return command
+    n_later = max(math.ceil((horizon - dt) / _SAMPLE - 1e-9), 0)
+    # the navigator's reference, tracked as the body does, first: robots it keeps clear
+    # keep their command as it is
+    own = _score(state[rows], reference[rows][:, None], np.zeros(1, dtype=bool), rows, limits,
+                 world, radius, positions, max_speed, movers, dt, n_later,
+                 first=command[rows][:, None])
+    threatened = (own[0][:, 0] > 0.0) | ~own[2][:, 0]
+    if not threatened.any():
+        return command
+    rows = rows[threatened]
+    vmax = _per(limits.max_speed, rows, len(positions))
+    angle = np.arange(_DIRECTIONS) * (_TWO_PI / _DIRECTIONS)
+    fan = np.column_stack([np.cos(angle), np.sin(angle)])
+    refs = [reference[rows][:, None], np.zeros((len(rows), 1, 2))]
+    back = [np.zeros(2, dtype=bool)]
+    for share in _SPEEDS:
+        for reverse in (False, True):
+            refs.append(fan[None] * (share * vmax)[:, None, None])
+            back.append(np.full(_DIRECTIONS, reverse))
+    ref = np.concatenate(refs, axis=1)  # (n, C, 2)
+    viol, cost, ok, first = _score(state[rows], ref, np.concatenate(back), rows, limits, world,
+                                   radius, positions, max_speed, movers, dt, n_later)
+    worst = np.where(ok, np.maximum(viol, 0.0), np.inf)
+    best = worst.min(axis=1, keepdims=True)
+    # least violation first; among (near) equals, the cheapest
+    pick = np.argmin(np.where(worst <= best + _TIE, cost, np.inf), axis=1)
+    usable = np.isfinite(best[:, 0])
+    out = command.copy()
+    chosen = first[np.arange(len(rows)), pick]
+    out[rows[usable]] = chosen[usable]
+    return out
+
+
+def _law(state: FloatArray, ref: FloatArray, reverse: np.ndarray) -> FloatArray:
+    """Commands ``(v, omega)`` that track planar velocities ``ref``: forward only as
+    :func:`~frontview.bodies.track_velocity`, or backwards too (``reverse`` rows) when the
+    body faces away from the reference."""
+    cmd = track_velocity(state, ref)
+    if reverse.any():
+        r = state[reverse]
+        err = np.remainder(np.arctan2(ref[reverse, 1], ref[reverse, 0]) - r[:, 2] + math.pi,
+                           _TWO_PI) - math.pi
+        speed = np.hypot(ref[reverse, 0], ref[reverse, 1])
+        away = np.abs(err) > 0.5 * math.pi
+        err_b = np.where(away, np.remainder(err + _TWO_PI, _TWO_PI) - math.pi, err)
+        cmd[reverse] = np.column_stack([speed * np.cos(err), HEADING_GAIN * err_b])
+    return cmd
+
+
+def _per(value: object, rows: np.ndarray, m: int) -> FloatArray:
+    return np.broadcast_to(np.asarray(value, dtype=np.float64), (m,))[rows]
+
+
+def _score(
+    state: FloatArray, ref: FloatArray, reverse: np.ndarray, rows: np.ndarray,
+    limits: UnicycleLimits, world: Region | None, radius: float, positions: FloatArray,
+    max_speed: FloatArray, movers: tuple[FloatArray, FloatArray, FloatArray], dt: float,
+    n_later: int, *, first: FloatArray | None = None,
+) -> tuple[FloatArray, FloatArray, np.ndarray, FloatArray]:
+    """Worst violation, cost, first-step safety and first command of each candidate.
+
+    A candidate is a planar velocity ``ref[:, c]`` (``(n, C, 2)``) tracked by
+    :func:`_law` (backwards too where ``reverse[c]``) over the horizon; ``first``
+    replaces the commands of the first step. Returns ``(n, C)`` arrays: the worst
+    violation (m, > 0: into a mover's disc or a wall) over the horizon, the
+    tracking-and-margin cost, whether the first step is in the step-safety set
+    of walls and robots (and turns by less than pi), and ``(n, C, 2)`` first commands.
+    """
+    n, c, _ = ref.shape
+    q, u, rk = movers
+    who = np.repeat(rows, c)
+    lim = limits.take(who)
+    s0 = np.repeat(state, c, axis=0)
+    flat = ref.reshape(-1, 2)
+    back = np.tile(reverse, n)
+    cmd = _law(s0, flat, back) if first is None else first.reshape(-1, 2)
+    s1 = unicycle_step(s0, cmd, lim, dt).state
+    p0 = s0[:, :2]
+    hull = arc_hull(s0, s1)  # (n C, 2, 2)
+    d = hull - p0[:, None, :]
+    dtheta = np.remainder(s1[:, 2] - s0[:, 2] + math.pi, _TWO_PI) - math.pi
+    ok = np.abs(dtheta) < math.pi
+    vm = max_speed[who]
+    # step safety against walls and the other robots (step_is_safe's half-planes)
+    if world is not None and len(world.edges):
+        cx, cy, de = closest_points_on_segments(state[:, :2], world.edges)  # (n, E)
+        normal = np.stack([cx - state[:, 0:1], cy - state[:, 1:2]], axis=-1)
+        normal /= np.maximum(de, 1e-300)[..., None]
+        on = np.repeat(de < (radius + max_speed[rows] * dt)[:, None], c, axis=0)
+        lhs = np.einsum("iec,ipc->iep", np.repeat(normal, c, axis=0), d)
+        rhs = np.repeat(de - radius, c, axis=0)
+        ok &= ~np.any(on[..., None] & (lhs > rhs[..., None] + 1e-12), axis=(1, 2))
+    if len(positions) > 1:
+        rel = positions[None, :, :] - state[:, None, :2]  # (n, M, 2)
+        dist = np.hypot(rel[..., 0], rel[..., 1])
+        dist[np.arange(n), rows] = np.inf
+        on = dist < 2.0 * radius + (max_speed[rows, None] + max_speed[None, :]) * dt
+        nrm = rel / np.maximum(dist, 1e-300)[..., None]
+        lhs = np.einsum("ijc,ipc->ijp", np.repeat(nrm, c, axis=0), d)
+        rhs = np.repeat(0.5 * (dist - 2.0 * radius), c, axis=0)
+        ok &= ~np.any(np.repeat(on, c, axis=0)[..., None] & (lhs > rhs[..., None] + 1e-12),
+                      axis=(1, 2))
+    # the movers: the first step against their step-safety half-planes
+    rel = q[None, :, :] - p0[:, None, :]
+    dist = np.hypot(rel[..., 0], rel[..., 1])
+    rr = radius + rk[None, :]
+    near = dist < rr + (vm[:, None] + np.hypot(u[:, 0], u[:, 1])[None, :]) * dt
+    nrm = rel / np.maximum(dist, 1e-300)[..., None]
+    lhs = np.einsum("ikc,ipc->ikp", nrm, d) - dt * (nrm * u[None]).sum(-1)[..., None]
+    over = np.where(near[..., None], lhs - (dist - rr)[..., None], -np.inf)
+    viol = over.max(axis=(1, 2), initial=-np.inf)
+    # then the horizon's samples: the discs themselves, and the walls
+    s, t = s1, dt
+    wall_pen = np.zeros(n * c)
+    edges = None if world is None or not len(world.edges) else world.edges
+    for _ in range(n_later):
+        s = unicycle_step(s, _law(s, flat, back), lim, _SAMPLE).state
+        t += _SAMPLE
+        at = q + u * t
+        gap = np.hypot(s[:, None, 0] - at[None, :, 0], s[:, None, 1] - at[None, :, 1])
+        viol = np.maximum(viol, (rr - gap).max(axis=1))
+        if edges is not None:
+            dw = closest_points_on_segments(s[:, :2], edges)[2].min(axis=1)
+            viol = np.maximum(viol, radius - dw)
+            wall_pen += np.maximum(radius + WALL_MARGIN - dw, 0.0) ** 2
+    aim = state[:, :2] + ref[:, 0] * t  # where the first reference leads, (n, 2)
+    miss = s[:, :2] - np.repeat(aim, c, axis=0)
+    cost = (miss ** 2).sum(-1) + wall_pen
+    return viol.reshape(n, c), cost.reshape(n, c), ok.reshape(n, c), cmd.reshape(n, c, 2)
