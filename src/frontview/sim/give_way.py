@@ -26,6 +26,7 @@ threatened keep their command bit for bit.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -36,7 +37,7 @@ from ..world._geometry import closest_points_on_segments
 from ..world.region import Region
 from .keep_clear import arc_hull
 
-__all__ = ["HORIZON", "WALL_MARGIN", "give_way"]
+__all__ = ["HORIZON", "WALL_MARGIN", "GiveWay", "give_way"]
 
 HORIZON = 1.5
 """Seconds over which a command is held and its consequences looked at."""
@@ -50,12 +51,35 @@ _TIE = 1e-9  # violations this close count as equal (m)
 _TWO_PI = 2.0 * math.pi
 
 
+class GiveWay(NamedTuple):
+    """Result of :func:`give_way`.
+
+    Attributes
+    ----------
+    command : ndarray, shape (M, 2)
+        The commands, some replaced (the input array itself when none is).
+    handled : ndarray of bool, shape (M,)
+        Robots whose command was chosen against the movers here (the emergency
+        stop for movers alone does not apply to them: the choice weighed it).
+    stop : ndarray of bool, shape (M,)
+        Robots for which an emergency stop was the best choice.
+    cornered : ndarray of bool, shape (M,)
+        Robots with no command whose step is safe from walls and robots and keeps to
+        the movers' step-safety half-planes (the guarantee cannot hold for them).
+    """
+
+    command: FloatArray
+    handled: np.ndarray
+    stop: np.ndarray
+    cornered: np.ndarray
+
+
 def give_way(
     state: FloatArray, command: FloatArray, reference: FloatArray, rows: np.ndarray,
     limits: UnicycleLimits, world: Region | None, radius: float, positions: FloatArray,
     max_speed: FloatArray, movers: tuple[FloatArray, FloatArray, FloatArray], dt: float,
     *, horizon: float = HORIZON,
-) -> FloatArray:
+) -> GiveWay:
     """Commands of the unicycles ``rows``, changed where they would run into a mover.
 
     Parameters
@@ -85,41 +109,50 @@ def give_way(
 
     Returns
     -------
-    ndarray, shape (M, 2)
-        ``command`` with some of the ``rows`` replaced (a new array only then).
+    GiveWay
     """
     q, u, rk = movers
+    m = len(positions)
+    none = np.zeros(m, dtype=bool)
     if not len(rows) or not len(q):
-        return command
+        return GiveWay(command, none, none, none)
     p = state[rows, :2]
     reach = radius + rk[None, :] + (max_speed[rows, None] + np.hypot(u[:, 0], u[:, 1])) * horizon
     gap = np.hypot(p[:, None, 0] - q[None, :, 0], p[:, None, 1] - q[None, :, 1])
     rows = rows[(gap < reach).any(axis=1)]
     if not len(rows):
-        return command
+        return GiveWay(command, none, none, none)
     n_later = max(math.ceil((horizon - dt) / _SAMPLE - 1e-9), 0)
     # the navigator's reference, tracked as the body does, first: robots it keeps clear
     # keep their command as it is
-    own = _score(state[rows], reference[rows][:, None], np.zeros(1, dtype=bool), rows, limits,
-                 world, radius, positions, max_speed, movers, dt, n_later,
+    one = np.zeros(1, dtype=bool)
+    own = _score(state[rows], reference[rows][:, None], one, one, rows, limits, world, radius,
+                 positions, max_speed, movers, dt, n_later, reference, horizon,
                  first=command[rows][:, None])
     threatened = (own[0][:, 0] > 0.0) | ~own[2][:, 0]
     if not threatened.any():
-        return command
+        return GiveWay(command, none, none, none)
     rows = rows[threatened]
     vmax = _per(limits.max_speed, rows, len(positions))
     angle = np.arange(_DIRECTIONS) * (_TWO_PI / _DIRECTIONS)
     fan = np.column_stack([np.cos(angle), np.sin(angle)])
-    refs = [reference[rows][:, None], np.zeros((len(rows), 1, 2))]
-    back = [np.zeros(2, dtype=bool)]
+    # the reference as tracked; an emergency stop (then standing); braking to a stand
+    refs = [reference[rows][:, None], np.zeros((len(rows), 2, 2))]
+    back = [np.zeros(3, dtype=bool)]
     for share in _SPEEDS:
         for reverse in (False, True):
             refs.append(fan[None] * (share * vmax)[:, None, None])
             back.append(np.full(_DIRECTIONS, reverse))
     ref = np.concatenate(refs, axis=1)  # (n, C, 2)
-    viol, cost, ok, first = _score(state[rows], ref, np.concatenate(back), rows, limits, world,
-                                   radius, positions, max_speed, movers, dt, n_later)
+    halt = np.zeros(ref.shape[1], dtype=bool)
+    halt[1] = True
+    viol, cost, ok, first, step_viol = _score(
+        state[rows], ref, np.concatenate(back), halt, rows, limits, world, radius, positions,
+        max_speed, movers, dt, n_later, reference, horizon)
     worst = np.where(ok, np.maximum(viol, 0.0), np.inf)
+    # an emergency stop only when it does strictly better than every way of driving on
+    moving = np.delete(worst, 1, axis=1).min(axis=1)
+    worst[:, 1] = np.where(worst[:, 1] < moving - _TIE, worst[:, 1], np.inf)
     best = worst.min(axis=1, keepdims=True)
     # least violation first; among (near) equals, the cheapest
     pick = np.argmin(np.where(worst <= best + _TIE, cost, np.inf), axis=1)
@@ -127,7 +160,11 @@ def give_way(
     out = command.copy()
     chosen = first[np.arange(len(rows)), pick]
     out[rows[usable]] = chosen[usable]
-    return out
+    handled, stop, cornered = none.copy(), none.copy(), none.copy()
+    handled[rows[usable]] = True
+    stop[rows[usable & (pick == 1)]] = True
+    cornered[rows] = ~np.any(ok & (step_viol <= 0.0), axis=1)
+    return GiveWay(out, handled, stop, cornered)
 
 
 def _law(state: FloatArray, ref: FloatArray, reverse: np.ndarray) -> FloatArray:
@@ -151,19 +188,21 @@ def _per(value: object, rows: np.ndarray, m: int) -> FloatArray:
 
 
 def _score(
-    state: FloatArray, ref: FloatArray, reverse: np.ndarray, rows: np.ndarray,
+    state: FloatArray, ref: FloatArray, reverse: np.ndarray, halt: np.ndarray, rows: np.ndarray,
     limits: UnicycleLimits, world: Region | None, radius: float, positions: FloatArray,
     max_speed: FloatArray, movers: tuple[FloatArray, FloatArray, FloatArray], dt: float,
-    n_later: int, *, first: FloatArray | None = None,
-) -> tuple[FloatArray, FloatArray, np.ndarray, FloatArray]:
-    """Worst violation, cost, first-step safety and first command of each candidate.
+    n_later: int, velocities: FloatArray, horizon: float, *, first: FloatArray | None = None,
+) -> tuple[FloatArray, FloatArray, np.ndarray, FloatArray, FloatArray]:
+    """Worst violation, cost, first-step safety, first command, first-step violation.
 
     A candidate is a planar velocity ``ref[:, c]`` (``(n, C, 2)``) tracked by
-    :func:`_law` (backwards too where ``reverse[c]``) over the horizon; ``first``
-    replaces the commands of the first step. Returns ``(n, C)`` arrays: the worst
+    :func:`_law` (backwards too where ``reverse[c]``) over the horizon, after a first
+    step that is an emergency stop where ``halt[c]``; ``first`` replaces the commands
+    of the first step. Returns ``(n, C)`` arrays: the worst
     violation (m, > 0: into a mover's disc or a wall) over the horizon, the
     tracking-and-margin cost, whether the first step is in the step-safety set
-    of walls and robots (and turns by less than pi), and ``(n, C, 2)`` first commands.
+    of walls and robots (and turns by less than pi), ``(n, C, 2)`` first commands and
+    the first step's violation of the movers' step-safety half-planes ``(n, C)``.
     """
     n, c, _ = ref.shape
     q, u, rk = movers
@@ -173,7 +212,7 @@ def _score(
     flat = ref.reshape(-1, 2)
     back = np.tile(reverse, n)
     cmd = _law(s0, flat, back) if first is None else first.reshape(-1, 2)
-    s1 = unicycle_step(s0, cmd, lim, dt).state
+    s1 = unicycle_step(s0, cmd, lim, dt, halt=np.tile(halt, n) if halt.any() else None).state
     p0 = s0[:, :2]
     hull = arc_hull(s0, s1)  # (n C, 2, 2)
     d = hull - p0[:, None, :]
@@ -208,21 +247,33 @@ def _score(
     lhs = np.einsum("ikc,ipc->ikp", nrm, d) - dt * (nrm * u[None]).sum(-1)[..., None]
     over = np.where(near[..., None], lhs - (dist - rr)[..., None], -np.inf)
     viol = over.max(axis=(1, 2), initial=-np.inf)
-    # then the horizon's samples: the discs themselves, and the walls
+    step_viol = viol.reshape(n, c)
+    # then the horizon's samples: the discs themselves, the walls and the other robots
+    # (moving on at their references); what is further ahead counts less (less certain)
     s, t = s1, dt
     wall_pen = np.zeros(n * c)
     edges = None if world is None or not len(world.edges) else world.edges
+    mates = np.ones((n, len(positions)), dtype=bool)
+    mates[np.arange(n), rows] = False
+    mates = np.repeat(mates, c, axis=0)
     for _ in range(n_later):
         s = unicycle_step(s, _law(s, flat, back), lim, _SAMPLE).state
         t += _SAMPLE
+        weight = 1.0 - 0.5 * t / horizon
         at = q + u * t
         gap = np.hypot(s[:, None, 0] - at[None, :, 0], s[:, None, 1] - at[None, :, 1])
-        viol = np.maximum(viol, (rr - gap).max(axis=1))
+        worst = (rr - gap).max(axis=1)
         if edges is not None:
             dw = closest_points_on_segments(s[:, :2], edges)[2].min(axis=1)
-            viol = np.maximum(viol, radius - dw)
+            worst = np.maximum(worst, radius - dw)
             wall_pen += np.maximum(radius + WALL_MARGIN - dw, 0.0) ** 2
+        if len(positions) > 1:
+            there = positions + velocities * t
+            gap = np.hypot(s[:, None, 0] - there[None, :, 0], s[:, None, 1] - there[None, :, 1])
+            worst = np.maximum(worst, np.where(mates, 2.0 * radius - gap, -np.inf).max(axis=1))
+        viol = np.maximum(viol, weight * worst)
     aim = state[:, :2] + ref[:, 0] * t  # where the first reference leads, (n, 2)
     miss = s[:, :2] - np.repeat(aim, c, axis=0)
     cost = (miss ** 2).sum(-1) + wall_pen
-    return viol.reshape(n, c), cost.reshape(n, c), ok.reshape(n, c), cmd.reshape(n, c, 2)
+    return (viol.reshape(n, c), cost.reshape(n, c), ok.reshape(n, c), cmd.reshape(n, c, 2),
+            step_viol)

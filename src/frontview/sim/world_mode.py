@@ -68,7 +68,7 @@ from ..world.avoidance import step_is_safe
 from ..world.navigation import NavigationParams, Navigator
 from ..world.occupancy import OccupancyMap
 from ..world.region import Region
-from .give_way import give_way
+from .give_way import GiveWay, give_way
 from .keep_clear import arc_hull
 from .team import Team
 
@@ -269,23 +269,30 @@ class WorldDriver:
         v[~alive] = 0.0
         self.navigator.velocities[~alive] = 0.0
         command = team.to_velocity(view, v, dt)
+        halt, handled = ~alive, None
         if movers is not None and len(movers[0]):
-            command = self._give_way(view, command, v, alive, override, team, movers, dt)
+            way = self._give_way(view, command, v, alive, override, team, movers, dt)
+            command, handled = way.command, way.handled
+            self.cornered += int(way.cornered.sum())
+            if way.stop.any():
+                halt = halt | way.stop
+                self.emergency_stops += int(way.stop.sum())
+                self.mover_stops += int(way.stop.sum())
         check = ~team.exact_velocity
         if override is not None:
             rows = ~np.isnan(override[:, 0])
             command = np.where(rows[:, None], override, command)
             check = check | rows
-        out, moved, turned = team.step(state, command, dt, ~alive)
+        out, moved, turned = team.step(state, command, dt, halt)
         if check.any():
             if believed is None:
                 out, moved, turned, _, _ = self._emergency_stops(state, out, moved, turned,
-                                                                 check, dt, movers)
+                                                                 check, dt, movers, handled)
                 self.navigator.velocities = (out[:, :2] - p) / dt
             else:  # the robots check the step they predict from their beliefs
-                predicted, _, _ = team.step(view, command, dt, ~alive)
+                predicted, _, _ = team.step(view, command, dt, halt)
                 _, _, _, stop, spin = self._emergency_stops(view, predicted, moved, turned,
-                                                            check, dt, movers)
+                                                            check, dt, movers, handled)
                 stop &= ~np.all(predicted[:, :3] == view[:, :3], axis=1)
                 spin &= stop
                 if stop.any():
@@ -303,13 +310,14 @@ class WorldDriver:
     def _give_way(
         self, view: FloatArray, command: FloatArray, v: FloatArray, alive: np.ndarray,
         override: FloatArray | None, team: Team, movers: Any, dt: float,
-    ) -> FloatArray:
+    ) -> GiveWay:
         """Unicycle commands that give way to the movers (:func:`~frontview.sim.give_way`)."""
         rows = alive & (np.asarray(team.kinds) == "unicycle")
         if override is not None:
             rows &= np.isnan(override[:, 0])
         if not rows.any():
-            return command
+            none = np.zeros(len(rows), dtype=bool)
+            return GiveWay(command, none, none, none)
         q, u = np.asarray(movers[0], dtype=float), np.asarray(movers[1], dtype=float)
         rk = np.broadcast_to(np.asarray(movers[2], dtype=float), (len(q),))
         return give_way(view, command, v, np.flatnonzero(rows), self.limits, self.world,
@@ -317,7 +325,7 @@ class WorldDriver:
 
     def _emergency_stops(
         self, state: FloatArray, out: FloatArray, moved: FloatArray, turned: FloatArray,
-        check: np.ndarray, dt: float, movers: Any = None,
+        check: np.ndarray, dt: float, movers: Any = None, handled: np.ndarray | None = None,
     ) -> tuple[FloatArray, FloatArray, FloatArray, np.ndarray, np.ndarray]:
         """Robots ``check`` whose step leaves their step-safety set stay put, speeds zero.
 
@@ -336,6 +344,8 @@ class WorldDriver:
             # whose step is safe from walls and robots stops for them only when that leaves
             # it farther from their discs than its step does (as keep_clear in the open plane)
             clear = check & ~stop
+            if handled is not None:  # give_way weighed stopping for these already
+                clear &= ~handled
             near = clear.copy()
             near[clear] = ~step_is_safe(p[clear], points[clear], self.params.radius,
                                         self.vmax[clear], None, dt=dt, movers=movers)
