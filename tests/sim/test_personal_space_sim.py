@@ -152,3 +152,16 @@ def test_personal_space_in_scenario_files(tmp_path):
         parse_scenario({**doc, "personal_space": "far"}, file="s.yaml")
     with pytest.raises(ScenarioError, match=r"personal_space: expected a finite number"):
         parse_scenario({**doc, "personal_space": math.inf}, file="s.yaml")
+
+
+@pytest.mark.parametrize("seed", range(5))
+@pytest.mark.parametrize("name", ["office", "atrium"])
+def test_unicycles_in_builtin_worlds_keep_the_clearance(name, seed):
+    # full runs with the default unicycle bodies: robots giving way must not get pinned
+    # against a wall facing into it (give_way); on the code before it, 3 of 5 seeds of
+    # each came to 0.09-0.47 m
+    sc = dataclasses.replace(load_scenario(name), personal_space=0.5)
+    trace = simulate(sc, seed=seed)
+    assert trace.meta["bodies"] == "unicycle"
+    closest = min_target_distance(trace)
+    assert closest is not None and closest >= 0.5 - 1e-9

@@ -129,7 +129,9 @@ def give_way(
     own = _score(state[rows], reference[rows][:, None], one, one, rows, limits, world, radius,
                  positions, max_speed, movers, dt, n_later, reference, horizon,
                  first=command[rows][:, None])
-    threatened = (own[0][:, 0] > 0.0) | ~own[2][:, 0]
+    # threatened: into a mover, a wall or a robot over the horizon, or a first step that
+    # would be stopped (near people a robot heading for a wall or a robot gets room early)
+    threatened = (own.viol[:, 0] > 0.0) | ~own.ok[:, 0]
     if not threatened.any():
         return GiveWay(command, none, none, none)
     rows = rows[threatened]
@@ -146,9 +148,9 @@ def give_way(
     ref = np.concatenate(refs, axis=1)  # (n, C, 2)
     halt = np.zeros(ref.shape[1], dtype=bool)
     halt[1] = True
-    viol, cost, ok, first, step_viol = _score(
-        state[rows], ref, np.concatenate(back), halt, rows, limits, world, radius, positions,
-        max_speed, movers, dt, n_later, reference, horizon)
+    sc = _score(state[rows], ref, np.concatenate(back), halt, rows, limits, world, radius,
+                positions, max_speed, movers, dt, n_later, reference, horizon)
+    viol, cost, ok, first = sc.viol, sc.cost, sc.ok, sc.first
     worst = np.where(ok, np.maximum(viol, 0.0), np.inf)
     # an emergency stop only when it does strictly better than every way of driving on
     moving = np.delete(worst, 1, axis=1).min(axis=1)
@@ -163,7 +165,7 @@ def give_way(
     handled, stop, cornered = none.copy(), none.copy(), none.copy()
     handled[rows[usable]] = True
     stop[rows[usable & (pick == 1)]] = True
-    cornered[rows] = ~np.any(ok & (step_viol <= 0.0), axis=1)
+    cornered[rows] = ~np.any(ok & (sc.step <= 0.0), axis=1)
     return GiveWay(out, handled, stop, cornered)
 
 
@@ -187,22 +189,28 @@ def _per(value: object, rows: np.ndarray, m: int) -> FloatArray:
     return np.broadcast_to(np.asarray(value, dtype=np.float64), (m,))[rows]
 
 
+class _Scores(NamedTuple):
+    """What :func:`_score` finds for each candidate, ``(n, C)`` (``first``: ``(n, C, 2)``)."""
+
+    viol: FloatArray  # worst violation over the horizon: movers, walls, robots (m)
+    cost: FloatArray  # tracking and wall-margin cost
+    ok: np.ndarray  # first step in the step-safety set of walls and robots, turn < pi
+    first: FloatArray  # the first step's command
+    step: FloatArray  # the first step's violation of the movers' half-planes (m)
+
+
 def _score(
     state: FloatArray, ref: FloatArray, reverse: np.ndarray, halt: np.ndarray, rows: np.ndarray,
     limits: UnicycleLimits, world: Region | None, radius: float, positions: FloatArray,
     max_speed: FloatArray, movers: tuple[FloatArray, FloatArray, FloatArray], dt: float,
     n_later: int, velocities: FloatArray, horizon: float, *, first: FloatArray | None = None,
-) -> tuple[FloatArray, FloatArray, np.ndarray, FloatArray, FloatArray]:
-    """Worst violation, cost, first-step safety, first command, first-step violation.
+) -> _Scores:
+    """Score candidates ``ref`` ``(n, C, 2)`` for the robots ``rows`` (states ``state``).
 
-    A candidate is a planar velocity ``ref[:, c]`` (``(n, C, 2)``) tracked by
-    :func:`_law` (backwards too where ``reverse[c]``) over the horizon, after a first
-    step that is an emergency stop where ``halt[c]``; ``first`` replaces the commands
-    of the first step. Returns ``(n, C)`` arrays: the worst
-    violation (m, > 0: into a mover's disc or a wall) over the horizon, the
-    tracking-and-margin cost, whether the first step is in the step-safety set
-    of walls and robots (and turns by less than pi), ``(n, C, 2)`` first commands and
-    the first step's violation of the movers' step-safety half-planes ``(n, C)``.
+    A candidate is a planar velocity ``ref[:, c]`` tracked by :func:`_law`
+    (backwards too where ``reverse[c]``) over the horizon, after a first step that
+    is an emergency stop where ``halt[c]``; ``first`` replaces the commands of the
+    first step. Later samples count less the further ahead they are.
     """
     n, c, _ = ref.shape
     q, u, rk = movers
@@ -220,6 +228,7 @@ def _score(
     ok = np.abs(dtheta) < math.pi
     vm = max_speed[who]
     # step safety against walls and the other robots (step_is_safe's half-planes)
+    edges = None
     if world is not None and len(world.edges):
         cx, cy, de = closest_points_on_segments(state[:, :2], world.edges)  # (n, E)
         normal = np.stack([cx - state[:, 0:1], cy - state[:, 1:2]], axis=-1)
@@ -228,6 +237,12 @@ def _score(
         lhs = np.einsum("iec,ipc->iep", np.repeat(normal, c, axis=0), d)
         rhs = np.repeat(de - radius, c, axis=0)
         ok &= ~np.any(on[..., None] & (lhs > rhs[..., None] + 1e-12), axis=(1, 2))
+        # the horizon can reach only the edges this near (and only their distances matter
+        # up to the margin)
+        reach = radius + WALL_MARGIN + (max_speed[rows] * horizon)[:, None]
+        near = (de < reach).any(axis=0)
+        if near.any():
+            edges = np.ascontiguousarray(world.edges[near])
     if len(positions) > 1:
         rel = positions[None, :, :] - state[:, None, :2]  # (n, M, 2)
         dist = np.hypot(rel[..., 0], rel[..., 1])
@@ -246,13 +261,12 @@ def _score(
     nrm = rel / np.maximum(dist, 1e-300)[..., None]
     lhs = np.einsum("ikc,ipc->ikp", nrm, d) - dt * (nrm * u[None]).sum(-1)[..., None]
     over = np.where(near[..., None], lhs - (dist - rr)[..., None], -np.inf)
-    viol = over.max(axis=(1, 2), initial=-np.inf)
-    step_viol = viol.reshape(n, c)
+    step_viol = over.max(axis=(1, 2), initial=-np.inf)
     # then the horizon's samples: the discs themselves, the walls and the other robots
     # (moving on at their references); what is further ahead counts less (less certain)
     s, t = s1, dt
+    viol = step_viol.copy()
     wall_pen = np.zeros(n * c)
-    edges = None if world is None or not len(world.edges) else world.edges
     mates = np.ones((n, len(positions)), dtype=bool)
     mates[np.arange(n), rows] = False
     mates = np.repeat(mates, c, axis=0)
@@ -262,18 +276,20 @@ def _score(
         weight = 1.0 - 0.5 * t / horizon
         at = q + u * t
         gap = np.hypot(s[:, None, 0] - at[None, :, 0], s[:, None, 1] - at[None, :, 1])
-        worst = (rr - gap).max(axis=1)
+        into = weight * (rr - gap).max(axis=1)
+        worst = into
         if edges is not None:
             dw = closest_points_on_segments(s[:, :2], edges)[2].min(axis=1)
-            worst = np.maximum(worst, radius - dw)
+            worst = np.maximum(worst, weight * (radius - dw))
             wall_pen += np.maximum(radius + WALL_MARGIN - dw, 0.0) ** 2
         if len(positions) > 1:
             there = positions + velocities * t
             gap = np.hypot(s[:, None, 0] - there[None, :, 0], s[:, None, 1] - there[None, :, 1])
-            worst = np.maximum(worst, np.where(mates, 2.0 * radius - gap, -np.inf).max(axis=1))
-        viol = np.maximum(viol, weight * worst)
+            worst = np.maximum(
+                worst, weight * np.where(mates, 2.0 * radius - gap, -np.inf).max(axis=1))
+        viol = np.maximum(viol, worst)
     aim = state[:, :2] + ref[:, 0] * t  # where the first reference leads, (n, 2)
     miss = s[:, :2] - np.repeat(aim, c, axis=0)
     cost = (miss ** 2).sum(-1) + wall_pen
-    return (viol.reshape(n, c), cost.reshape(n, c), ok.reshape(n, c), cmd.reshape(n, c, 2),
-            step_viol)
+    return _Scores(viol.reshape(n, c), cost.reshape(n, c),
+                   ok.reshape(n, c), cmd.reshape(n, c, 2), step_viol.reshape(n, c))
