@@ -2,19 +2,24 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from frontview.bodies.unicycle import track_velocity
 from frontview.config import IdlePolicy
 from frontview.dynamics.unicycle import UnicycleLimits, unicycle_step
 from frontview.evaluation import ViewSpec
+from frontview.scenario import load_scenario, simulate
+from frontview.sim import give_way as module
 from frontview.sim.give_way import give_way
 from frontview.sim.keep_clear import arc_hull
 from frontview.sim.team import Team
 from frontview.sim.world_mode import WorldDriver
+from frontview.world import _kernels
 from frontview.world.avoidance import step_is_safe
 from frontview.world.navigation import NavigationParams
 from frontview.world.region import Region
@@ -98,7 +103,6 @@ def test_property_the_chosen_step_is_safe_from_walls_and_robots(seed, k):
     q = pos[0] + rng.uniform(-1.0, 1.0, (k, 2))
     u = rng.uniform(-0.35, 0.35, (k, 2))
     reference = rng.uniform(-0.6, 0.6, (m, 2))
-    from frontview.bodies.unicycle import track_velocity
     command = track_velocity(state, reference)
     way = give_way(state, command, reference, np.arange(m), LIMITS, ROOM, R, pos,
                    np.full(m, 0.6), _movers(q, u), DT)
@@ -122,7 +126,7 @@ def test_a_wall_stop_among_people_still_turns_on_the_spot():
     pose = [6.0 - R - 1e-6, 2.0, 0.0]
     drv = _driver(pose)
     team = Team(["unicycle"], LIMITS)
-    state = np.array([pose + [0.3, 2.0]])
+    state = np.array([[*pose, 0.3, 2.0]])
     over = np.array([[0.6, 6.0]])
     movers = _movers([1.0, 1.0], [0.0, 0.0])
     out, moved, turned = drv.step(state, np.array([[1.0, 2.0]]), np.array([True]), DT, team,
@@ -136,3 +140,33 @@ def test_a_wall_stop_among_people_still_turns_on_the_spot():
     out, moved, turned = drv.step(state, np.array([[1.0, 2.0]]), np.array([True]), DT, team,
                                   over)
     assert np.array_equal(out[0, :3], state[0, :3]) and turned[0] == 0.0 and out[0, 4] == 0.0
+
+
+def test_kernels_and_numpy_give_the_same_run_among_people():
+    sc = load_scenario("crowded")
+    sc = dataclasses.replace(sc, personal_space=0.5,
+                             sim=dataclasses.replace(sc.sim, duration=5.0))
+    calls = []
+    real = module._score
+
+    def spy(*args, **kw):
+        out = real(*args, **kw)
+        calls.append(out.ok.shape[1])
+        return out
+
+    module._score = spy
+    try:
+        fast = simulate(sc, seed=0)
+        before = _kernels.use_kernels(False)
+        try:
+            slow = simulate(sc, seed=0)
+        finally:
+            _kernels.use_kernels(before)
+    finally:
+        module._score = real
+    assert max(calls) > 1  # robots were threatened and chose among the candidates
+    # the two paths agree to rounding (as the navigator's own test: not bit for bit, even
+    # without people), and the rounding never tips a choice here
+    np.testing.assert_allclose(fast.robots, slow.robots, rtol=0, atol=1e-6)
+    assert fast.meta["cornered"] == slow.meta["cornered"]
+    assert fast.meta["emergency_stops"] == slow.meta["emergency_stops"]

@@ -19,11 +19,18 @@ Driving (:class:`WorldDriver`)
     step-safety set (a convex set of displacements, safe at every point:
     :func:`frontview.world.step_is_safe`). A unicycle whose step fails the
     check makes an emergency stop instead: it stays where it is, with its
-    speeds set to zero. Against movers (personal space) a step that is safe from
-    walls and robots but fails the movers' constraints leads to a stop only when
-    standing still leaves the robot farther from them than the step would (people
-    walk on: a stopped robot gets walked into); ``mover_stops`` counts those stops
-    and ``cornered`` the robot-steps where standing still fails them as well.
+    speeds set to zero. Among movers (personal space), a unicycle that the
+    tracked reference would bring into a mover's disc (or a wall, or a robot)
+    within a short horizon takes its command from :func:`frontview.sim.give_way.give_way`
+    instead: the least violation over commands across its reachable set (turning
+    on the spot, reversing, and an emergency stop among them), first steps safe
+    from walls and robots; an emergency stop there still turns on the spot
+    (a rotation does not move the disc, and a robot frozen facing a wall could
+    never turn clear). Other robots whose step fails only the movers'
+    constraints stop only when standing still leaves them farther from them
+    than the step would (people walk on: a stopped robot gets walked into).
+    ``mover_stops`` counts the stops for movers and ``cornered`` the robot-steps
+    for which no command keeps to the movers' step-safety half-planes.
     **What the guarantee assumes**: robots start apart
     and clear of walls; an emergency stop takes effect within one step (as
     the motor cut of an empty battery does; the acceleration limits do not
@@ -125,7 +132,7 @@ class WorldDriver:
         self._seen = 0
         self.emergency_stops = 0
         self.mover_stops = 0  # of which for movers alone (standing still was better)
-        self.cornered = 0  # robot-steps whose step and standing still both fail the movers
+        self.cornered = 0  # robot-steps with no way to keep to the movers' step-safety sets
 
     def _check_start(self, p: FloatArray) -> None:
         r = self.params.radius
