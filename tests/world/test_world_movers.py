@@ -181,7 +181,7 @@ def test_navigator_keeps_clear_of_a_person_crossing_its_path():
     assert nav.arrived(p).all()
 
 
-def test_world_driver_passes_movers_to_the_emergency_stop():
+def test_world_driver_gives_way_to_a_mover_it_cannot_outrun():
     from frontview.config import IdlePolicy
     from frontview.dynamics.unicycle import UnicycleLimits
     from frontview.evaluation import ViewSpec
@@ -205,10 +205,13 @@ def test_world_driver_passes_movers_to_the_emergency_stop():
     person = (np.array([[2.0 + gap, 4.0]]), np.array([[-0.3, 0.0]]), 0.3)
     free, _, _ = driver.step(state, goals, alive, 0.1, team)
     assert driver.emergency_stops == 0
-    stopped, moved, _ = driver.step(state, goals, alive, 0.1, team, movers=person)
+    given, moved, _ = driver.step(state, goals, alive, 0.1, team, movers=person)
     assert free[0, 0] > 2.0
-    assert driver.emergency_stops == 1 and moved[0] == 0.0
-    np.testing.assert_array_equal(stopped[0, :3], state[0, :3])
+    # the person alone closes 0.03 m of the 0.01 m of slack in the step, so no command
+    # keeps to the person's half-plane (cornered); the robot slows and turns away
+    # (give_way) rather than stopping dead to be walked into
+    assert driver.cornered == 1
+    assert 2.0 < given[0, 0] < free[0, 0] and given[0, 2] != 0.0 and moved[0] < 0.025
 
 
 def test_a_unicycle_outrunning_a_person_from_behind_does_not_stop():
