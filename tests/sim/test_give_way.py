@@ -142,7 +142,7 @@ def test_a_wall_stop_among_people_still_turns_on_the_spot():
     assert np.array_equal(out[0, :3], state[0, :3]) and turned[0] == 0.0 and out[0, 4] == 0.0
 
 
-def test_kernels_and_numpy_give_the_same_run_among_people():
+def test_kernels_and_numpy_give_the_same_run_among_people(monkeypatch):
     sc = load_scenario("crowded")
     sc = dataclasses.replace(sc, personal_space=0.5,
                              sim=dataclasses.replace(sc.sim, duration=5.0))
@@ -154,16 +154,13 @@ def test_kernels_and_numpy_give_the_same_run_among_people():
         calls.append(out.ok.shape[1])
         return out
 
-    module._score = spy
+    monkeypatch.setattr(module, "_score", spy)
+    fast = simulate(sc, seed=0)
+    before = _kernels.use_kernels(False)
     try:
-        fast = simulate(sc, seed=0)
-        before = _kernels.use_kernels(False)
-        try:
-            slow = simulate(sc, seed=0)
-        finally:
-            _kernels.use_kernels(before)
+        slow = simulate(sc, seed=0)
     finally:
-        module._score = real
+        _kernels.use_kernels(before)
     assert max(calls) > 1  # robots were threatened and chose among the candidates
     # the two paths agree to rounding (as the navigator's own test: not bit for bit, even
     # without people), and the rounding never tips a choice here
