@@ -19,11 +19,18 @@ Driving (:class:`WorldDriver`)
     step-safety set (a convex set of displacements, safe at every point:
     :func:`frontview.world.step_is_safe`). A unicycle whose step fails the
     check makes an emergency stop instead: it stays where it is, with its
-    speeds set to zero. Against movers (personal space) a step that is safe from
-    walls and robots but fails the movers' constraints leads to a stop only when
-    standing still leaves the robot farther from them than the step would (people
-    walk on: a stopped robot gets walked into); ``mover_stops`` counts those stops
-    and ``cornered`` the robot-steps where standing still fails them as well.
+    speeds set to zero. Among movers (personal space), a unicycle that the
+    tracked reference would bring into a mover's disc (or a wall, or a robot)
+    within a short horizon takes its command from :func:`frontview.sim.give_way.give_way`
+    instead: the least violation over commands across its reachable set (turning
+    on the spot, reversing, and an emergency stop among them), first steps safe
+    from walls and robots; an emergency stop there still turns on the spot
+    (a rotation does not move the disc, and a robot frozen facing a wall could
+    never turn clear). Other robots whose step fails only the movers'
+    constraints stop only when standing still leaves them farther from them
+    than the step would (people walk on: a stopped robot gets walked into).
+    ``mover_stops`` counts the stops for movers and ``cornered`` the robot-steps
+    for which no command keeps to the movers' step-safety half-planes.
     **What the guarantee assumes**: robots start apart
     and clear of walls; an emergency stop takes effect within one step (as
     the motor cut of an empty battery does; the acceleration limits do not
@@ -68,6 +75,7 @@ from ..world.avoidance import _steps_safe, step_is_safe
 from ..world.navigation import NavigationParams, Navigator
 from ..world.occupancy import OccupancyMap
 from ..world.region import Region
+from .give_way import GiveWay, give_way
 from .keep_clear import arc_hull
 from .team import Team
 
@@ -106,6 +114,7 @@ class WorldDriver:
     ) -> None:
         m = len(poses)
         self.world, self.spec, self.idle = world, spec, idle
+        self.limits = limits
         self.vmax = np.broadcast_to(np.asarray(limits.max_speed, dtype=float), (m,)).copy()
         self.turn_rate = np.broadcast_to(
             np.asarray(limits.max_turn_rate, dtype=float), (m,)
@@ -125,7 +134,7 @@ class WorldDriver:
         self._radii = np.zeros(0)
         self.emergency_stops = 0
         self.mover_stops = 0  # of which for movers alone (standing still was better)
-        self.cornered = 0  # robot-steps whose step and standing still both fail the movers
+        self.cornered = 0  # robot-steps with no way to keep to the movers' step-safety sets
 
     def _check_start(self, p: FloatArray) -> None:
         r = self.params.radius
@@ -273,37 +282,71 @@ class WorldDriver:
         v[~alive] = 0.0
         self.navigator.velocities[~alive] = 0.0
         command = team.to_velocity(view, v, dt)
+        halt, handled = ~alive, None
+        if movers is not None and len(movers[0]):
+            way = self._give_way(view, command, v, alive, override, team, movers, dt)
+            command, handled = way.command, way.handled
+            self.cornered += int(way.cornered.sum())
+            if way.stop.any():
+                halt = halt | way.stop
+                self.emergency_stops += int(way.stop.sum())
+                self.mover_stops += int(way.stop.sum())
         check = ~team.exact_velocity
         if override is not None:
             rows = ~np.isnan(override[:, 0])
             command = np.where(rows[:, None], override, command)
             check = check | rows
-        out, moved, turned = team.step(state, command, dt, ~alive)
+        out, moved, turned = team.step(state, command, dt, halt)
         if check.any():
             if believed is None:
-                out, moved, turned = self._emergency_stops(state, out, moved, turned, check, dt,
-                                                           movers)
+                out, moved, turned, _, _ = self._emergency_stops(state, out, moved, turned,
+                                                                 check, dt, movers, handled)
                 self.navigator.velocities = (out[:, :2] - p) / dt
             else:  # the robots check the step they predict from their beliefs
-                predicted, _, _ = team.step(view, command, dt, ~alive)
-                stopped, _, _ = self._emergency_stops(view, predicted, moved, turned, check, dt,
-                                                      movers)
-                stop = np.all(stopped[:, :3] == view[:, :3], axis=1) & ~np.all(
-                    predicted[:, :3] == view[:, :3], axis=1)
+                predicted, _, _ = team.step(view, command, dt, halt)
+                _, _, _, stop, spin = self._emergency_stops(view, predicted, moved, turned,
+                                                            check, dt, movers, handled)
+                stop &= ~np.all(predicted[:, :3] == view[:, :3], axis=1)
+                spin &= stop
                 if stop.any():
                     out = out.copy()
-                    out[stop, :3] = state[stop, :3]
-                    out[stop, 3:] = 0.0
-                    moved, turned = np.where(stop, 0.0, moved), np.where(stop, 0.0, turned)
+                    halt = stop & ~spin
+                    out[halt, :3] = state[halt, :3]
+                    out[halt, 3:] = 0.0
+                    out[spin, :2] = state[spin, :2]  # the turn on the spot goes on
+                    out[spin, 3] = 0.0
+                    moved, turned = np.where(stop, 0.0, moved), np.where(halt, 0.0, turned)
                 self.navigator.velocities = np.where(stop[:, None], 0.0, (predicted[:, :2] - p)
                                                      / dt)
         return out, moved, turned
 
+    def _give_way(
+        self, view: FloatArray, command: FloatArray, v: FloatArray, alive: np.ndarray,
+        override: FloatArray | None, team: Team, movers: Any, dt: float,
+    ) -> GiveWay:
+        """Unicycle commands that give way to the movers (:func:`~frontview.sim.give_way`)."""
+        rows = alive & (np.asarray(team.kinds) == "unicycle")
+        if override is not None:
+            rows &= np.isnan(override[:, 0])
+        if not rows.any():
+            none = np.zeros(len(rows), dtype=bool)
+            return GiveWay(command, none, none, none)
+        q, u = np.asarray(movers[0], dtype=float), np.asarray(movers[1], dtype=float)
+        rk = np.broadcast_to(np.asarray(movers[2], dtype=float), (len(q),))
+        return give_way(view, command, v, np.flatnonzero(rows), self.limits, self.world,
+                        self.params.radius, view[:, :2], self.vmax, (q, u, rk), dt)
+
     def _emergency_stops(
         self, state: FloatArray, out: FloatArray, moved: FloatArray, turned: FloatArray,
-        check: np.ndarray, dt: float, movers: Any = None,
-    ) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """Robots ``check`` whose step leaves their step-safety set stay put, speeds zero."""
+        check: np.ndarray, dt: float, movers: Any = None, handled: np.ndarray | None = None,
+    ) -> tuple[FloatArray, FloatArray, FloatArray, np.ndarray, np.ndarray]:
+        """Robots ``check`` whose step leaves their step-safety set stay put, speeds zero.
+
+        Among people (``movers``), a stopped robot still turns on the spot as its step
+        did (a rotation does not move its disc; a robot frozen facing a wall could
+        never turn clear of it). Returns the new states, distances and turns, which
+        robots stopped and which of them turn on the spot.
+        """
         p = state[:, :2]
         points = arc_hull(state, out)
         dtheta = np.remainder(out[:, 2] - state[:, 2] + math.pi, _TWO_PI) - math.pi
@@ -317,6 +360,8 @@ class WorldDriver:
             # whose step is safe from walls and robots stops for them only when that leaves
             # it farther from their discs than its step does (as keep_clear in the open plane)
             clear = check & ~stop
+            if handled is not None:  # give_way weighed stopping for these already
+                clear &= ~handled
             near = clear.copy()
             near[clear] = ~step_is_safe(p[clear], points[clear], self.params.radius,
                                         self.vmax[clear], None, dt=dt, movers=movers)
@@ -331,13 +376,19 @@ class WorldDriver:
                     p[near], np.repeat(p[near][:, None], 2, axis=1), self.params.radius,
                     self.vmax[near], None, dt=dt, movers=movers)).sum())
                 stop[np.flatnonzero(near)[stay]] = True
+        spin = np.zeros(len(p), dtype=bool)
         if not stop.any():
-            return out, moved, turned
+            return out, moved, turned, stop, spin
         self.emergency_stops += int(stop.sum())
+        if movers is not None and len(movers[0]):
+            spin = stop & (np.abs(dtheta) < math.pi)
+        halt = stop & ~spin
         out = out.copy()
-        out[stop, :3] = state[stop, :3]
-        out[stop, 3:] = 0.0
-        return out, np.where(stop, 0.0, moved), np.where(stop, 0.0, turned)
+        out[halt, :3] = state[halt, :3]
+        out[halt, 3:] = 0.0
+        out[spin, :2] = state[spin, :2]
+        out[spin, 3] = 0.0
+        return out, np.where(stop, 0.0, moved), np.where(halt, 0.0, turned), stop, spin
 
 
 def _gap(points: FloatArray, centres: FloatArray) -> FloatArray:
