@@ -19,13 +19,17 @@ from scipy.spatial import cKDTree
 
 from .._validate import FloatArray
 from ..evaluation import ViewSpec
-from ..placement import front_optima, optimal_positions
+from ..placement import _optimal_positions_compiled, front_optima, optimal_positions
 from . import _pair_bound
 
 IntArray = NDArray[np.int64]
 BoolArray = NDArray[np.bool_]
 
 _SCREEN_MIN = 32  # candidate pairs below which PairTable.build skips the pair screen
+COMPILED_BATCH = 64
+"""Groups of one width from which a placement call climbs them compiled (the numba twin of
+the scalar ascent, when the kernels are on): the same optima up to rounding, and small
+teams, the paper's among them, keep the numpy ascent bit for bit."""
 
 
 def pair_distance_bound(spec: ViewSpec, threshold: float) -> float:
@@ -102,7 +106,9 @@ class Oracle:
             mask = np.arange(width) < sizes[rows, None]
             # padding repeats the group's first target (masked out of every score)
             idx = np.where(mask, idx, idx[:, :1])
-            batch = optimal_positions(
+            place = _optimal_positions_compiled if len(rows) >= COMPILED_BATCH else \
+                optimal_positions
+            batch = place(
                 self.targets[idx], self.spec, mask=None if mask.all() else mask,
                 unique_rtol=self.unique_rtol,
             )
