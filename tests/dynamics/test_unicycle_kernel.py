@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from frontview.dynamics import UnicycleLimits, unicycle_step
-from frontview.dynamics.unicycle import SUBSET_MIN
+from frontview.dynamics.unicycle import COMPILED_MIN, SUBSET_MIN
 from frontview.world import _kernels
 
 pytest.importorskip("numba")
@@ -25,7 +25,7 @@ def _both(state, command, limits, dt, halt):
 
 
 @settings(max_examples=40, deadline=None)
-@given(st.integers(0, 100_000), st.sampled_from([1, 7, 127, 128, 200, SUBSET_MIN, 400]),
+@given(st.integers(0, 100_000), st.sampled_from([COMPILED_MIN, 127, 128, 200, SUBSET_MIN, 400]),
        st.booleans(), st.sampled_from(["none", "some", "all"]))
 def test_the_kernel_is_the_numpy_step_bit_for_bit(seed, m, per_robot, halt_kind):
     rng = np.random.default_rng(seed)
@@ -60,3 +60,13 @@ def test_the_kernel_leaves_robots_at_rest_exactly_as_they_are():
     np.testing.assert_array_equal(fast.state[10:], state[10:])
     assert np.signbit(fast.state[-1, 3]) and np.array_equal(fast.state, slow.state)
     assert (fast.distance[:10] > 0).all() and (fast.distance[10:] == 0).all()
+
+
+def test_a_few_robots_step_in_numpy(monkeypatch):
+    # a team's robot node steps one body: it must not wait for numba to compile the kernel
+    from frontview.dynamics import unicycle
+
+    monkeypatch.setattr(unicycle, "_compiled", None)  # would fail if called
+    state = np.zeros((COMPILED_MIN - 1, 5))
+    out = unicycle_step(state, np.full((COMPILED_MIN - 1, 2), 0.1), UnicycleLimits(), 0.1)
+    assert (out.distance > 0).all()

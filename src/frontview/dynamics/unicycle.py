@@ -280,8 +280,8 @@ def unicycle_step(
     array([[0.0025, 0.    , 0.    , 0.05  , 0.    ]])
     """
     m = state.shape[0]
-    fast = _compiled()
-    if fast is not None and m:  # the same numbers, bit for bit, in one call
+    fast = _compiled() if m >= COMPILED_MIN else None
+    if fast is not None:  # the same numbers, bit for bit, in one call
         s, d, t = fast(
             np.ascontiguousarray(state, dtype=np.float64),
             np.ascontiguousarray(command, dtype=np.float64), _per_robot(limits, m), float(dt),
@@ -306,6 +306,11 @@ def unicycle_step(
             return UnicycleStep(out, distance, turned)
     return _step(state, command, limits, dt, halt)
 
+
+COMPILED_MIN = 32
+"""Robots from which :func:`unicycle_step` calls its compiled twin (when the kernels are
+on). A few robots gain little from it, and a process stepping one body (a team's robot
+node) then never waits for numba to compile it."""
 
 _NO_HALT = np.zeros(0, dtype=np.bool_)
 _PER_ROBOT: dict[int, tuple[UnicycleLimits, FloatArray]] = {}
