@@ -18,7 +18,7 @@ is what lets one simulator run every policy.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Any, NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
@@ -132,6 +132,21 @@ class TeamPlan(Plan):
 
     def __repr__(self) -> str:
         return "Team" + super().__repr__()
+
+    @classmethod
+    def from_plan(cls, plan: Plan, hold: Any) -> TeamPlan:
+        """``plan`` (its every field) with the robots without a group sent to ``hold``.
+
+        Examples
+        --------
+        >>> base = Plan(groups=((0,),), goals=[[0.0, 2.0]], scores=[1.0], unique=[True],
+        ...             assignment=[1], n_robots=2, n_targets=1, policy="demo")
+        >>> TeamPlan.from_plan(base, [[5.0, 5.0], [np.nan, np.nan]]).robot_goals()
+        array([[5., 5.],
+               [0., 2.]])
+        """
+        return cls(**{f.name: getattr(plan, f.name) for f in fields(plan) if f.init},
+                   hold=hold)
 
     def robot_goals(self) -> FloatArray:
         """Goal of every robot, shape (M, 2): its group's, else its ``hold`` row."""

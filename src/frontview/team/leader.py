@@ -59,11 +59,7 @@ def plan_from_message(data: dict[str, Any] | None) -> Plan | None:
         return None
     if "hold" in data:
         hold = [[np.nan, np.nan] if h is None else h for h in data["hold"]]
-        base = Plan.from_dict(data)
-        return TeamPlan(groups=base.groups, goals=base.goals, scores=base.scores,
-                        unique=base.unique, assignment=base.assignment,
-                        n_robots=base.n_robots, n_targets=base.n_targets, policy=base.policy,
-                        exact=base.exact, hold=hold)
+        return TeamPlan.from_plan(Plan.from_dict(data), hold)
     return Plan.from_dict(data)
 
 
