@@ -230,15 +230,7 @@ class PaperPolicy(Planner):
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        fs = self.facing_slack
-        if fs is not None:
-            if (not isinstance(fs, (int, float)) or isinstance(fs, bool) or not math.isfinite(fs)
-                    or not 0.0 <= fs <= 0.5 * math.pi):
-                raise PlanningError(f"PaperPolicy.facing_slack must be in [0, pi/2] or None, "
-                                    f"got {fs!r}")
-        _check_orbit("PaperPolicy", self.orbit_step, "None")
-        if not isinstance(self.standby, bool):
-            raise PlanningError(f"PaperPolicy.standby must be true or false, got {self.standby!r}")
+        _check_turning("PaperPolicy", self, "None")
 
     @classmethod
     def from_context(cls, context: PolicyContext, options: Any) -> PaperPolicy:
@@ -294,8 +286,7 @@ class PaperPolicy(Planner):
         free = (np.ones(plan.n_robots, dtype=bool) if available is None
                 else np.asarray(available, dtype=bool))
         hold = standby_goals(plan, pos, tgt, free, place=self._place)
-        return TeamPlan(**{f.name: getattr(plan, f.name) for f in dataclasses.fields(plan)
-                           if f.init}, hold=hold)
+        return TeamPlan.from_plan(plan, hold)
 
 
 def slack_goals(plan: Plan, robots: FloatArray, targets: FloatArray, slack: float,
@@ -326,8 +317,7 @@ def slack_goals(plan: Plan, robots: FloatArray, targets: FloatArray, slack: floa
     array([[ 1.9191, -0.5631]])
     """
     goals = np.array(plan.goals, dtype=np.float64, copy=True)
-    sizes = np.fromiter((len(g) for g in plan.groups), dtype=np.int64, count=len(plan.groups))
-    rows = np.flatnonzero((sizes == 1) & (plan.assignment >= 0))
+    rows = _served_singletons(plan)
     if rows.size == 0:
         return goals
     tgt = targets[[plan.groups[i][0] for i in rows], :2]
@@ -344,6 +334,12 @@ def slack_goals(plan: Plan, robots: FloatArray, targets: FloatArray, slack: floa
         turn = best + off - np.clip(off - np.clip(off, -slack, slack), -orbit, orbit)
     goals[rows] = tgt + radius[:, None] * np.column_stack([np.cos(turn), np.sin(turn)])
     return goals
+
+
+def _served_singletons(plan: Plan) -> np.ndarray:
+    """Indices of the plan's one-target groups that have a robot."""
+    sizes = np.fromiter((len(g) for g in plan.groups), dtype=np.int64, count=len(plan.groups))
+    return np.flatnonzero((sizes == 1) & (plan.assignment >= 0))
 
 
 def _keep_placeable(plan: Plan, goals: FloatArray, targets: FloatArray, spec: Any,
@@ -397,8 +393,7 @@ def standby_goals(plan: Plan, robots: FloatArray, targets: FloatArray, available
     free = np.array(available, dtype=bool, copy=True)
     free[plan.assignment[plan.assignment >= 0]] = False
     spares = np.flatnonzero(free)
-    sizes = np.fromiter((len(g) for g in plan.groups), dtype=np.int64, count=len(plan.groups))
-    rows = np.flatnonzero((sizes == 1) & (plan.assignment >= 0))
+    rows = _served_singletons(plan)
     if spares.size == 0 or rows.size == 0:
         return hold
     turned = np.array(targets[[plan.groups[i][0] for i in rows]], dtype=np.float64)
@@ -411,25 +406,25 @@ def standby_goals(plan: Plan, robots: FloatArray, targets: FloatArray, available
     return hold
 
 
-def _check_memory(options: PaperOptions) -> None:
-    def number(v: Any) -> bool:
-        return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+def _number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
 
+
+def _check_memory(options: PaperOptions) -> None:
     check_memory_fields(options, "PaperOptions", "null")
     v = options.hysteresis_distance
-    if not number(v) or v < 0:
+    if not _number(v) or v < 0:
         raise PlanningError(f"PaperOptions.hysteresis_distance must be >= 0, got {v!r}")
-    fs = options.facing_slack
-    if fs is not None and not (number(fs) and 0.0 <= fs <= 0.5 * math.pi):
-        raise PlanningError(f"PaperOptions.facing_slack must be in [0, pi/2] or null, got {fs!r}")
-    _check_orbit("PaperOptions", options.orbit_step, "null")
-    if not isinstance(options.standby, bool):
-        raise PlanningError(f"PaperOptions.standby must be true or false, got {options.standby!r}")
+    _check_turning("PaperOptions", options, "null")
 
 
-def _check_orbit(owner: str, value: Any, none: str) -> None:
-    if value is None:
-        return
-    if (not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value)
-            or not 0.0 < value <= math.pi):
-        raise PlanningError(f"{owner}.orbit_step must be in (0, pi] or {none}, got {value!r}")
+def _check_turning(owner: str, obj: Any, none: str) -> None:
+    """``facing_slack``, ``orbit_step`` and ``standby`` of ``obj`` (options or policy)."""
+    fs = obj.facing_slack
+    if fs is not None and not (_number(fs) and 0.0 <= fs <= 0.5 * math.pi):
+        raise PlanningError(f"{owner}.facing_slack must be in [0, pi/2] or {none}, got {fs!r}")
+    step = obj.orbit_step
+    if step is not None and not (_number(step) and 0.0 < step <= math.pi):
+        raise PlanningError(f"{owner}.orbit_step must be in (0, pi] or {none}, got {step!r}")
+    if not isinstance(obj.standby, bool):
+        raise PlanningError(f"{owner}.standby must be true or false, got {obj.standby!r}")
