@@ -488,8 +488,8 @@ def _solve(
                     compiled=compiled)
         for c in (slice(a, a + per_chunk) for a in range(0, b, per_chunk))
     ]
-    out = {key: np.concatenate([p[key] for p in parts]) for key in parts[0]
-           if key not in ("nit", "nfev")}
+    out: dict[str, Any] = {key: np.concatenate([p[key] for p in parts]) for key in parts[0]
+                           if key not in ("nit", "nfev")}
     out["nit"] = max(p["nit"] for p in parts)
     out["nfev"] = sum(p["nfev"] for p in parts)
     return out

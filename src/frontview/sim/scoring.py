@@ -9,7 +9,6 @@ line of sight; with a field of view it must be in the image at the actual pan
 from __future__ import annotations
 
 import numpy as np
-import shapely
 
 from .._validate import FloatArray
 from ..evaluation import ViewSpec, _evaluate_pairs
@@ -81,8 +80,7 @@ def score_sample(
             ends = np.concatenate([pos, tgt[:, :2]])
             free = sight.surely_inside_points(ends)  # the raster, then shapely for the rest
             if not free.all():
-                free[~free] = shapely.intersects_xy(world.free_space, ends[~free, 0],
-                                                    ends[~free, 1])
+                free[~free] = world.is_free(ends[~free])
             clear = free[:n] & free[n:]
             clear[clear] = ~sight.crosses(pos[clear], tgt[clear, :2])
             each = np.where(clear, each, 0.0)

@@ -131,7 +131,6 @@ class WorldDriver:
         )
         self._seen = 0
         self._kept = np.zeros((0, 2))  # the last goals keep_free returned
-        self._radii = np.zeros(0)
         self.emergency_stops = 0
         self.mover_stops = 0  # of which for movers alone (standing still was better)
         self.cornered = 0  # robot-steps with no way to keep to the movers' step-safety sets
@@ -350,10 +349,9 @@ class WorldDriver:
         p = state[:, :2]
         points = arc_hull(state, out)
         dtheta = np.remainder(out[:, 2] - state[:, 2] + math.pi, _TWO_PI) - math.pi
-        if len(self._radii) != len(p):
-            self._radii = np.full(len(p), float(self.params.radius))
         # our own arrays, checked when the driver was made: the avoidance's unchecked core
-        safe = _steps_safe(p, points, self._radii, self.vmax, self.world, float(dt), None)
+        radii = self.navigator.radii(len(p))
+        safe = _steps_safe(p, points, radii, self.vmax, self.world, float(dt), None)
         stop = check & (~safe | (np.abs(dtheta) >= math.pi))
         if movers is not None and len(movers[0]):
             # against the movers (people, who walk on), standing still is no refuge: a robot

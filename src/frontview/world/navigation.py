@@ -290,6 +290,12 @@ class Navigator:
         """Whether a robot centred at p can move straight to q without touching a wall."""
         return ~self._sight.crosses(p, q)
 
+    def radii(self, m: int) -> FloatArray:
+        """The robots' radii as the avoidance core takes them, shape (m,) (kept between steps)."""
+        if len(self._radii) != m:
+            self._radii = np.full(m, float(self.params.radius))
+        return self._radii
+
     def step(self, positions: Any, *, max_speed: Any = None, movers: Any = None) -> FloatArray:
         """Safe velocities for this step; call ``set_goals`` first.
 
@@ -329,11 +335,9 @@ class Navigator:
         detour = self._detour > 0
         if detour.any():
             vp[detour] = vp[detour] @ np.array([[0.0, -1.0], [1.0, 0.0]])
-        if len(self._radii) != m:
-            self._radii = np.full(m, float(prm.radius))
         # positions and speeds are checked above, the rest are ours: the unchecked core
         v = _safe_velocities(
-            p, vp, self._radii, np.ascontiguousarray(vmax), self.world, prm.dt, self.velocities,
+            p, vp, self.radii(m), np.ascontiguousarray(vmax), self.world, prm.dt, self.velocities,
             prm.time_horizon, prm.obstacle_time_horizon, prm.max_neighbors, prm.max_edges,
             _movers(movers),
         )
