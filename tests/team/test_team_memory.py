@@ -58,6 +58,28 @@ def test_a_lost_plan_is_asked_for_again(short, tmp_path):
     assert run.metrics.mean_evaluation == pytest.approx(ref.mean_evaluation, rel=0.02)
 
 
+def test_a_lossy_run_loses_the_same_plans_whatever_the_threads_do(short, tmp_path):
+    # replies to asks once took their sequence numbers in the order the askers came, so
+    # which plans were lost (a hash of the sequence number) changed from run to run
+    from frontview.team.logs import read_log
+
+    sc = short("paper-fig6", 3.0)
+    faults = FaultPlan(links=(LinkFault(drop=0.3, src="leader", dst="robot/*"),), seed=2)
+    runs, recovered = [], []
+    for i in range(3):
+        folder = tmp_path / str(i)
+        runs.append(run_team_threads(sc, options=TeamOptions(step_timeout=5.0),
+                                     faults=faults, folder=folder))
+        # (heartbeats go by the wall clock, so the message counts may differ)
+        recovered.append(sorted((p.name, r["recovered"]) for p in folder.glob("robot-*.jsonl")
+                                for r in read_log(p) if r["kind"] == "robot_end"))
+    assert sum(n for _, n in recovered[0]) > 0
+    for run, again in zip(runs[1:], recovered[1:], strict=True):
+        assert again == recovered[0]
+        assert np.array_equal(run.trace.robots, runs[0].trace.robots)
+        assert run.metrics == runs[0].metrics
+
+
 def test_a_partitioned_robot_holds_its_goal_and_keeps_its_camera_on_target(short, tmp_path):
     sc = short("paper-fig6", 4.0)
     cut = Partition(groups=(("leader", "robot/1", "robot/2", "robot/3", "robot/4", "robot/5",

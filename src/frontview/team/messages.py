@@ -1,8 +1,9 @@
 """The team's message schema, version 1: frozen dataclasses to and from JSON bytes.
 
 Every message carries a header: the schema version ``"v": 1``, its ``kind``,
-the ``sender`` node (``robot/3``, ``leader``, ``world``), a per-sender
-sequence number ``seq`` and the simulated step and time it belongs to
+the ``sender`` node (``robot/3``, ``leader``, ``world``), a sequence number
+``seq`` (counted per sender, kind and addressee: a key, or the asker of a reply)
+and the simulated step and time it belongs to
 (``step``, ``t`` in seconds; ``t = step * dt``). Arrays travel as nested lists
 with NaN as ``null``; floats keep every bit (JSON numbers are written with
 Python's shortest round-trip repr), which is what lets a lock-step run over

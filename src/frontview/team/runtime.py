@@ -79,7 +79,11 @@ class NodeRuntime:
         self.stats = NodeStats()
         self.step = 0
         self._queue: queue.Queue[tuple[str, bytes]] = queue.Queue()
-        self._seq = itertools.count()
+        # one count per stream (kind, addressee): each stream is written by one thread in a
+        # fixed order, so the fault plan's per-message draws do not depend on how threads
+        # interleave (one count for all messages did: replies to asks took their numbers in
+        # the order the askers came)
+        self._seqs: dict[tuple[str, str], itertools.count[int]] = {}
         self._send_lock = threading.Lock()
         self._held: list[tuple[float, int, Message]] = []  # (due, order, message)
         self._order = itertools.count()
@@ -90,6 +94,14 @@ class NodeRuntime:
 
     # ------------------------------------------------------------ sending
 
+    def _next_seq(self, kind: str, to: str) -> int:
+        """The next sequence number of this node's ``kind`` messages to ``to`` (a key or a
+        node); call with the send lock held."""
+        count = self._seqs.get((kind, to))
+        if count is None:
+            count = self._seqs[(kind, to)] = itertools.count()
+        return next(count)
+
     def listen(self, key_expr: str) -> None:
         """Queue every message whose key matches ``key_expr``."""
         self.transport.subscribe(key_expr, lambda key, payload: self._queue.put((key, payload)))
@@ -97,7 +109,8 @@ class NodeRuntime:
     def send(self, key: str, message: M) -> M:
         """Publish ``message`` under ``key`` with this node's header; returns what was sent."""
         with self._send_lock:
-            sent = dataclasses.replace(message, sender=self.name, seq=next(self._seq))
+            sent = dataclasses.replace(message, sender=self.name,
+                                       seq=self._next_seq(message.KIND, key))
             if self.stopped.is_set():
                 return sent  # a stopped (crashed) node says nothing more
             payload = encode(sent)
@@ -130,7 +143,8 @@ class NodeRuntime:
             if out is None:
                 return None
             with self._send_lock:
-                sent = dataclasses.replace(out, sender=self.name, seq=next(self._seq))
+                sent = dataclasses.replace(out, sender=self.name,
+                                           seq=self._next_seq(out.KIND, request.sender))
                 raw = encode(sent)
                 self.stats.sent += 1
                 self.stats.bytes_sent += len(raw)
@@ -141,7 +155,8 @@ class NodeRuntime:
     def ask(self, key: str, request: Message, *, timeout: float) -> list[Message]:
         """Query ``key`` with ``request``; the replies that get through the faults."""
         with self._send_lock:
-            sent = dataclasses.replace(request, sender=self.name, seq=next(self._seq))
+            sent = dataclasses.replace(request, sender=self.name,
+                                       seq=self._next_seq(request.KIND, key))
             raw = encode(sent)
             self.stats.sent += 1
             self.stats.bytes_sent += len(raw)
