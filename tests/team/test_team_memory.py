@@ -18,6 +18,9 @@ from frontview.team import (
 )
 from frontview.team.robot import SimulatedBody
 
+#: 30% of the leader's messages to the robots lost, seeded
+LOSSY = FaultPlan(links=(LinkFault(drop=0.3, src="leader", dst="robot/*"),), seed=2)
+
 
 def test_target_paths_are_the_simulations(short):
     sc = short("crowded", 4.0)
@@ -44,9 +47,8 @@ def test_a_lost_plan_is_asked_for_again(short, tmp_path):
     from frontview.team.logs import read_log
 
     sc = short("paper-fig6", 4.0)
-    faults = FaultPlan(links=(LinkFault(drop=0.3, src="leader", dst="robot/*"),), seed=2)
     # a generous timeout: a node slowed by a loaded machine is not a lost one here
-    run = run_team_threads(sc, options=TeamOptions(step_timeout=5.0), faults=faults,
+    run = run_team_threads(sc, options=TeamOptions(step_timeout=5.0), faults=LOSSY,
                            folder=tmp_path)
     ref = compute_metrics(simulate(sc))
     ends = [r for p in tmp_path.glob("robot-*.jsonl") for r in read_log(p)
@@ -64,12 +66,11 @@ def test_a_lossy_run_loses_the_same_plans_whatever_the_threads_do(short, tmp_pat
     from frontview.team.logs import read_log
 
     sc = short("paper-fig6", 3.0)
-    faults = FaultPlan(links=(LinkFault(drop=0.3, src="leader", dst="robot/*"),), seed=2)
     runs, recovered = [], []
     for i in range(3):
         folder = tmp_path / str(i)
         runs.append(run_team_threads(sc, options=TeamOptions(step_timeout=5.0),
-                                     faults=faults, folder=folder))
+                                     faults=LOSSY, folder=folder))
         # (heartbeats go by the wall clock, so the message counts may differ)
         recovered.append(sorted((p.name, r["recovered"]) for p in folder.glob("robot-*.jsonl")
                                 for r in read_log(p) if r["kind"] == "robot_end"))

@@ -78,7 +78,7 @@ def score_sample(
             sight = _sight_lines(world)
             n = len(pos)
             ends = np.concatenate([pos, tgt[:, :2]])
-            free = sight.surely_inside_points(ends)  # the raster, then shapely for the rest
+            free = sight.surely_inside_points(ends)  # the raster, then the exact test for the rest
             if not free.all():
                 free[~free] = world.is_free(ends[~free])
             clear = free[:n] & free[n:]

@@ -20,6 +20,7 @@ import math
 import queue
 import threading
 import time
+from collections import defaultdict
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, TypeVar
@@ -83,7 +84,8 @@ class NodeRuntime:
         # fixed order, so the fault plan's per-message draws do not depend on how threads
         # interleave (one count for all messages did: replies to asks took their numbers in
         # the order the askers came)
-        self._seqs: dict[tuple[str, str], itertools.count[int]] = {}
+        self._seqs: defaultdict[tuple[str, str], itertools.count[int]] = defaultdict(
+            itertools.count)
         self._send_lock = threading.Lock()
         self._held: list[tuple[float, int, Message]] = []  # (due, order, message)
         self._order = itertools.count()
@@ -94,14 +96,6 @@ class NodeRuntime:
 
     # ------------------------------------------------------------ sending
 
-    def _next_seq(self, kind: str, to: str) -> int:
-        """The next sequence number of this node's ``kind`` messages to ``to`` (a key or a
-        node); call with the send lock held."""
-        count = self._seqs.get((kind, to))
-        if count is None:
-            count = self._seqs[(kind, to)] = itertools.count()
-        return next(count)
-
     def listen(self, key_expr: str) -> None:
         """Queue every message whose key matches ``key_expr``."""
         self.transport.subscribe(key_expr, lambda key, payload: self._queue.put((key, payload)))
@@ -110,7 +104,7 @@ class NodeRuntime:
         """Publish ``message`` under ``key`` with this node's header; returns what was sent."""
         with self._send_lock:
             sent = dataclasses.replace(message, sender=self.name,
-                                       seq=self._next_seq(message.KIND, key))
+                                       seq=next(self._seqs[message.KIND, key]))
             if self.stopped.is_set():
                 return sent  # a stopped (crashed) node says nothing more
             payload = encode(sent)
@@ -144,7 +138,7 @@ class NodeRuntime:
                 return None
             with self._send_lock:
                 sent = dataclasses.replace(out, sender=self.name,
-                                           seq=self._next_seq(out.KIND, request.sender))
+                                           seq=next(self._seqs[out.KIND, request.sender]))
                 raw = encode(sent)
                 self.stats.sent += 1
                 self.stats.bytes_sent += len(raw)
@@ -156,7 +150,7 @@ class NodeRuntime:
         """Query ``key`` with ``request``; the replies that get through the faults."""
         with self._send_lock:
             sent = dataclasses.replace(request, sender=self.name,
-                                       seq=self._next_seq(request.KIND, key))
+                                       seq=next(self._seqs[request.KIND, key]))
             raw = encode(sent)
             self.stats.sent += 1
             self.stats.bytes_sent += len(raw)
