@@ -84,6 +84,8 @@ def test_clearances_hold(seed, m, k, n_obs):
     ({"controller": "pursuitt"}, r"GeneratorConfig.controller must be one of .*pursuit.*, "
                                  r"got 'pursuitt'"),
     ({"controller": None}, "GeneratorConfig.controller must be one of"),
+    ({"personal_space": -0.5}, r"GeneratorConfig.personal_space must be >= 0, got -0.5"),
+    ({"personal_space": "far"}, "GeneratorConfig.personal_space must be >= 0, got 'far'"),
 ])
 def test_config_validation(kwargs, match):
     with pytest.raises(ValueError, match=match):
@@ -132,3 +134,22 @@ def test_controller_goes_into_the_document_and_the_default_is_unchanged():
     # the controller draws nothing: everything else is the same scenario
     rest = {k: v for k, v in chosen.document.items() if k != "controller"}
     assert rest == {k: v for k, v in base.document.items() if k != "controller"}
+
+
+def test_personal_space_goes_into_the_document_and_targets_start_outside_it():
+    cfg = dict(n_cameras=12, n_targets=6, arena=(6.0, 6.0), duration=5.0)
+    # seed 1 of open-few-slow started a target 0.33 m from a robot
+    for seed in range(20):
+        base = generate_scenario(GeneratorConfig(**cfg), seed=seed)
+        spaced = generate_scenario(GeneratorConfig(personal_space=0.5, **cfg), seed=seed)
+        assert "personal_space" not in base.document
+        assert spaced.document["personal_space"] == 0.5
+        assert spaced.scenario.personal_space == 0.5
+        robots = np.array([rb.position for rb in spaced.scenario.robots])
+        assert robots.tolist() == [list(rb.position) for rb in base.scenario.robots]
+        starts = np.array([t.start for t in spaced.scenario.targets])
+        gaps = np.hypot(*(robots[:, None] - starts[None]).transpose(2, 0, 1))
+        assert gaps.min() > 0.55
+        if np.hypot(*(robots[:, None] - np.array([t.start for t in base.scenario.targets])[None])
+                    .transpose(2, 0, 1)).min() > 0.55:  # nothing to move: the same draws
+            assert [list(t.start) for t in base.scenario.targets] == starts.tolist()

@@ -27,6 +27,14 @@ def test_suite_v2_is_v1_with_the_pursuit_controller():
         assert new.config().controller == "pursuit" and old.config().controller == "kanayama"
 
 
+def test_suite_v3_is_v2_with_personal_space():
+    assert [m.name for m in SUITES["v3"]] == [m.name for m in SUITES["v2"]]
+    for old, new in zip(SUITES["v2"], SUITES["v3"], strict=True):
+        assert new.generator == {**old.generator, "personal_space": 0.5}
+        assert (new.seeds, new.tags) == (old.seeds, old.tags)
+        assert new.config().personal_space == 0.5 and old.config().personal_space == 0.0
+
+
 def test_pareto_front_and_member_errors():
     assert pareto_front([0.8, 0.8, 0.7], [2.0, 3.0, 1.0]) == [True, False, True]
     with pytest.raises(ParameterError, match="suite 'v1' has no member 'nope'"):
@@ -42,6 +50,22 @@ def test_compare_suite_writes_the_report(tmp_path, capsys):
     text = (out / "suite.md").read_text()
     assert "## open-few-slow" in text and "Paired differences" in text and "Pareto" in text
     assert "pareto_cameras" in (out / "suite.csv").read_text().splitlines()[0]
+    assert "closest to a target (m)" in text
+
+
+def test_the_suite_report_gives_the_least_distance_over_the_seeds(tmp_path):
+    import csv
+
+    out = tmp_path / "suite"
+    assert main(["compare", "--suite", "v3", "--members", "open-few-fast", "--seeds", "2",
+                 "--policies", "paper,nearest", "--jobs", "1", "--progress", "never",
+                 "--out", str(out)]) == 0
+    rows = list(csv.DictReader((out / "suite.csv").open()))
+    assert [r["policy"] for r in rows] == ["paper", "nearest"]
+    for row in rows:  # the clearance held on both seeds, and the cell is their least
+        assert 0.5 <= float(row["min_target_distance"]) < 1.0
+    text = (out / "suite.md").read_text()
+    assert f"| {float(rows[0]['min_target_distance']):.3f} |" in text
 
 
 def test_compare_needs_a_scenario_or_a_suite(capsys):

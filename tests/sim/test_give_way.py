@@ -15,8 +15,7 @@ from frontview.dynamics.unicycle import UnicycleLimits, unicycle_step
 from frontview.evaluation import ViewSpec
 from frontview.scenario import load_scenario, simulate
 from frontview.sim import give_way as module
-from frontview.sim.give_way import give_way
-from frontview.sim.keep_clear import arc_hull
+from frontview.sim.give_way import arc_hull, give_way
 from frontview.sim.team import Team
 from frontview.sim.world_mode import WorldDriver
 from frontview.world import _kernels
@@ -112,6 +111,30 @@ def test_property_the_chosen_step_is_safe_from_walls_and_robots(seed, k):
     end = unicycle_step(state, way.command, LIMITS, DT, halt=way.stop).state
     safe = step_is_safe(pos, arc_hull(state, end), R, 0.6, ROOM, dt=DT)
     assert safe[changed].all()
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1), k=st.integers(1, 5))
+def test_property_people_out_of_reach_change_nothing(seed, k):
+    # each robot looks only at the people within its reach over the horizon: adding people
+    # far from every robot, before and after the others, gives the same commands
+    rng = np.random.default_rng(seed)
+    m = 3
+    pos = np.column_stack([rng.uniform(0.5, 5.5, m), rng.uniform(0.5, 3.5, m)])
+    state = np.column_stack([pos, rng.uniform(-math.pi, math.pi, m), rng.uniform(0, 0.6, m),
+                             np.zeros(m)])
+    q = pos[rng.integers(0, m, k)] + rng.uniform(-0.8, 0.8, (k, 2))
+    u = rng.uniform(-0.35, 0.35, (k, 2))
+    reference = rng.uniform(-0.6, 0.6, (m, 2))
+    command = track_velocity(state, reference)
+    far_q, far_u = np.array([[40.0, 40.0], [-30.0, 5.0]]), np.array([[0.3, 0.0], [0.0, -0.3]])
+    mine = give_way(state, command, reference, np.arange(m), LIMITS, ROOM, R, pos,
+                    np.full(m, 0.6), _movers(q, u), DT)
+    more = give_way(state, command, reference, np.arange(m), LIMITS, ROOM, R, pos,
+                    np.full(m, 0.6), _movers(np.vstack([far_q[:1], q, far_q[1:]]),
+                                              np.vstack([far_u[:1], u, far_u[1:]])), DT)
+    assert np.array_equal(mine.command, more.command)
+    assert all(np.array_equal(a, b) for a, b in zip(mine[1:], more[1:], strict=True))
 
 
 def _driver(pose):

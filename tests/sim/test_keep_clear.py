@@ -8,7 +8,8 @@ from hypothesis import strategies as st
 
 from frontview.controllers import TrackingController
 from frontview.dynamics.unicycle import UnicycleLimits
-from frontview.sim.keep_clear import Movers, arc_hull, open_plane_step
+from frontview.sim.give_way import arc_hull
+from frontview.sim.keep_clear import Movers, open_plane_step
 from frontview.sim.team import Team
 
 LIMITS = UnicycleLimits(max_speed=1.0)

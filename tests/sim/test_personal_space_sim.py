@@ -12,6 +12,8 @@ from frontview.config import SimConfig
 from frontview.controllers import TrackingController
 from frontview.errors import ParameterError, ParameterTypeError, ScenarioError
 from frontview.evaluation import ViewSpec
+from frontview.experiments.generator import GeneratorConfig, generate_scenario
+from frontview.experiments.suite import SUITES
 from frontview.metrics.scores import compute_metrics, min_target_distance
 from frontview.scenario import load_scenario, parse_scenario, simulate
 from frontview.sim import Simulation
@@ -118,6 +120,20 @@ def test_crossing_targets_in_the_open_plane_never_come_closer_than_the_clearance
     m = compute_metrics(simulate(_crossing(seed, 0.5), seed=seed))
     assert m.min_target_distance >= 0.5
     assert m.mean_evaluation > 0.3
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_open_plane_unicycles_among_random_walkers_keep_the_clearance(seed):
+    # suite v2's open-few-fast (targets at half the robots' speed, random walks) with a 0.5 m
+    # clearance. On seed 2 robot 4 stood between two people walking at it from either side:
+    # the velocity filter alone left it facing the wrong way and it stopped there (0.156 m);
+    # a unicycle now picks among its reachable commands, as in worlds (give_way)
+    member = {m.name: m for m in SUITES["v2"]}["open-few-fast"]
+    cfg = GeneratorConfig.from_dict({**member.generator, "personal_space": 0.5})
+    trace = simulate(generate_scenario(cfg, seed=seed).scenario, seed=seed)
+    assert trace.meta["bodies"] == "unicycle" and trace.meta["personal_space"] == 0.5
+    closest = min_target_distance(trace)
+    assert closest is not None and closest >= 0.5
 
 
 def test_crossing_without_personal_space_comes_closer():

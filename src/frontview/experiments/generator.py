@@ -46,6 +46,8 @@ TARGET_MOTIONS = ("auto", "random_walk", "waypoints")
 
 _GENERATOR_STREAM = 0x6E4E  # keeps scenario draws apart from the simulator's streams
 _TRIES = 2000
+_START_SLACK = 1.1
+"""Targets start this many clearances from every robot (room for the first step)."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -99,6 +101,10 @@ class GeneratorConfig:
     world : bool
         Write the arena and obstacles as the scenario's ``world`` section
         (needs a schema with one); default False.
+    personal_space : float
+        The scenario's ``personal_space``, m (>= 0); default 0 (off, not
+        written). Targets then start farther than it from every robot, as
+        the clearance's guarantee assumes (:mod:`frontview.sim.keep_clear`).
 
     Examples
     --------
@@ -135,6 +141,7 @@ class GeneratorConfig:
     policy: str | None = None
     controller: str = "kanayama"
     world: bool = False
+    personal_space: float = 0.0
 
     def __post_init__(self) -> None:
         for name, low in (("n_cameras", 1), ("n_targets", 1), ("n_obstacles", 0),
@@ -155,7 +162,8 @@ class GeneratorConfig:
         for name in ("robot_speed", "duration", "dt", "plan_dt", "d_opt", "sigma", "threshold",
                      "battery_capacity"):
             _number(name, getattr(self, name), strict=True)
-        for name in ("turn_std", "margin", "hysteresis", "per_meter", "per_radian", "idle_power"):
+        for name in ("turn_std", "margin", "hysteresis", "per_meter", "per_radian", "idle_power",
+                     "personal_space"):
             _number(name, getattr(self, name), strict=False)
         if self.sleep_power is not None:
             _number("sleep_power", self.sleep_power, strict=False)
@@ -288,8 +296,10 @@ def _obstacles(cfg: GeneratorConfig, rng: np.random.Generator) -> list[Any]:
 
 
 def _free_points(cfg: GeneratorConfig, rng: np.random.Generator, n: int, blocked: Any,
-                 *, what: str, gap: float = 0.0) -> FloatArray:
-    """``n`` uniform points ``margin`` from the walls and obstacles and ``gap`` from each other."""
+                 *, what: str, gap: float = 0.0, away: FloatArray | None = None,
+                 apart: float = 0.0) -> FloatArray:
+    """``n`` uniform points ``margin`` from the walls and obstacles, ``gap`` from each other
+    and ``apart`` from every point of ``away``."""
     w, h = cfg.arena
     out = np.empty((n, 2))
     got = 0
@@ -300,6 +310,8 @@ def _free_points(cfg: GeneratorConfig, rng: np.random.Generator, n: int, blocked
         if blocked is not None and blocked.intersects(shapely.Point(p)):
             continue
         if got and np.min(np.hypot(*(out[:got] - p).T)) < gap:
+            continue
+        if away is not None and np.min(np.hypot(*(away - p).T)) <= apart:
             continue
         out[got] = p
         got += 1
@@ -365,7 +377,11 @@ def generate_scenario(config: GeneratorConfig, *, seed: int) -> GeneratedScenari
         shapely.prepare(blocked)
     robots = _free_points(cfg, rng, cfg.n_cameras, blocked, what="robots", gap=cfg.margin)
     headings = rng.uniform(-180.0, 180.0, size=cfg.n_cameras)
-    starts = _free_points(cfg, rng, cfg.n_targets, blocked, what="targets")
+    # with personal space, targets start outside every robot's clearance (the same draws
+    # as without it wherever they already do)
+    starts = _free_points(cfg, rng, cfg.n_targets, blocked, what="targets",
+                          away=robots if cfg.personal_space > 0.0 else None,
+                          apart=cfg.personal_space * _START_SLACK)
     speeds = rng.uniform(*cfg.target_speed, size=cfg.n_targets)
     motion = cfg.target_motion
     if motion == "auto":
@@ -418,6 +434,8 @@ def generate_scenario(config: GeneratorConfig, *, seed: int) -> GeneratedScenari
         # the generator's threshold and hysteresis are the paper policy's defaults here
         policy = {**policy, **given} if given.get("kind") == "paper" else given
     document["policy"] = policy
+    if cfg.personal_space > 0.0:
+        document["personal_space"] = cfg.personal_space
     if cfg.world:
         document["world"] = {
             "boundary": [[0.0, 0.0], [w, 0.0], [w, h], [0.0, h]],

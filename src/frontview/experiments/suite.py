@@ -11,13 +11,19 @@ measured on ``v1`` stay comparable. ``v2`` has ``v1``'s members with the
 on the open-plane members it closes the gap that Kanayama's law leaves when
 a goal swings sideways (its steering scales with the goal's speed). In a
 world the navigator drives the robots, so there ``v2`` runs as ``v1`` does.
+``v3`` has ``v2``'s members with ``personal_space: 0.5`` (m, half a step short
+of the generated ``d_opt`` of 0.6 m): the targets start outside every robot's
+clearance and are moving obstacles to the robots; its report's last column,
+the least robot-target distance over all seeds, says whether the clearance
+held in every run.
 
 :func:`run_suite` runs every policy on every member
 (:func:`~frontview.experiments.compare.compare_policies`: the same generated
 scenario per seed for all policies, so differences are paired) and
 :class:`SuiteReport` tabulates them: per member the mean evaluation,
 efficiency, handoffs per target per minute, cameras used, total energy,
-team lifetime and first depletion as ``mean [95% interval]``, paired
+team lifetime and first depletion as ``mean [95% interval]``, the least
+robot-target distance over all seeds (:data:`CLOSEST`), paired
 differences against the first policy, and a Pareto view (policies that no
 other policy beats on mean evaluation and on cameras used, or on mean
 evaluation and on energy).
@@ -40,8 +46,8 @@ from .compare import Comparison, compare_policies
 from .generator import GeneratorConfig
 from .tables import markdown_table, write_table
 
-__all__ = ["SUITES", "SUITE_METRICS", "SuiteMember", "SuiteReport", "pareto_front", "run_suite",
-           "suite_names"]
+__all__ = ["CLOSEST", "SUITES", "SUITE_METRICS", "SuiteMember", "SuiteReport", "pareto_front",
+           "run_suite", "suite_names"]
 
 
 @dataclass(frozen=True)
@@ -94,6 +100,9 @@ SUITES: dict[str, tuple[SuiteMember, ...]] = {
     "v2": tuple(SuiteMember(m.name, {**m.generator, "controller": "pursuit"}, m.seeds, m.tags)
                 for m in _V1),
 }
+# v2's members with a personal space of 0.5 m (see the module docstring)
+SUITES["v3"] = tuple(SuiteMember(m.name, {**m.generator, "personal_space": 0.5}, m.seeds, m.tags)
+                     for m in SUITES["v2"])
 """The released suites by name (the name is the version)."""
 
 SUITE_METRICS = (
@@ -107,6 +116,10 @@ SUITE_METRICS = (
 )
 """The columns of the suite report: metric, title, digits."""
 
+CLOSEST = ("min_target_distance", "closest to a target (m)", 3)
+"""The last column: the least robot-target distance over every seed (not a mean: the
+personal-space guarantee is about every run)."""
+
 
 def suite_names() -> tuple[str, ...]:
     """The released suite names, sorted.
@@ -114,7 +127,7 @@ def suite_names() -> tuple[str, ...]:
     Examples
     --------
     >>> suite_names()
-    ('v1', 'v2')
+    ('v1', 'v2', 'v3')
     """
     return tuple(sorted(SUITES))
 
@@ -134,7 +147,7 @@ def suite_members(name: str, *, only: Sequence[str] | None = None) -> tuple[Suit
     >>> suite_members("v0")
     Traceback (most recent call last):
     ...
-    frontview.errors.ParameterError: unknown suite 'v0' (choose from v1, v2)
+    frontview.errors.ParameterError: unknown suite 'v0' (choose from v1, v2, v3)
     """
     if name not in SUITES:
         raise ParameterError(f"unknown suite {name!r} (choose from {', '.join(suite_names())})")
@@ -200,6 +213,7 @@ class SuiteReport:
                     if i:
                         d = _difference(cmp, policy, ref, metric)
                         row[f"{metric}_diff_low"], row[f"{metric}_diff_high"] = d
+                row[CLOSEST[0]] = _least(cmp, policy)
                 row["pareto_cameras"], row["pareto_energy"] = front_c[i], front_e[i]
                 out.append(row)
         return out
@@ -208,8 +222,8 @@ class SuiteReport:
         """Columns of :meth:`rows` (the CSV)."""
         stats = tuple(f"{m}_{s}" for m, _, _ in SUITE_METRICS
                       for s in ("mean", "ci_low", "ci_high", "diff_low", "diff_high"))
-        return ("suite", "member", "tags", "policy", "label", "n", *stats, "pareto_cameras",
-                "pareto_energy")
+        return ("suite", "member", "tags", "policy", "label", "n", *stats, CLOSEST[0],
+                "pareto_cameras", "pareto_energy")
 
     def to_markdown(self) -> str:
         """The report: one table per member, then the Pareto view."""
@@ -218,7 +232,7 @@ class SuiteReport:
                  "paired 95% interval of each policy minus the first, per metric. Pareto: "
                  "not beaten on mean evaluation and cameras used (C) / energy (E).\n"]
         for member, cmp in zip(self.members, self.comparisons, strict=True):
-            header = ["policy", *(title for _, title, _ in SUITE_METRICS), "Pareto"]
+            header = ["policy", *(title for _, title, _ in SUITE_METRICS), CLOSEST[1], "Pareto"]
             ev = [cmp.interval(p, "mean_evaluation").mean for p in cmp.policies]
             front_c = pareto_front(ev, [cmp.interval(p, "cameras_used_mean").mean
                                         for p in cmp.policies])
@@ -232,6 +246,8 @@ class SuiteReport:
                     ci = cmp.interval(policy, metric)
                     short = f" (n={ci.n})" if ci.n < len(cmp.seeds) else ""
                     cells.append(ci.format(digits) + short)
+                least = _least(cmp, policy)
+                cells.append("-" if not math.isfinite(least) else f"{least:.{CLOSEST[2]}f}")
                 cells.append("".join(f for f, ok in (("C", front_c[i]), ("E", front_e[i]))
                                      if ok) or "-")
                 body.append(cells)
@@ -241,7 +257,7 @@ class SuiteReport:
                         lo, hi = _difference(cmp, policy, ref, metric)
                         row.append("-" if not math.isfinite(lo) else
                                    f"[{lo:.{digits}f}, {hi:.{digits}f}]")
-                    diffs.append([*row, ""])
+                    diffs.append([*row, "", ""])
             parts.append(f"## {member.name} ({', '.join(member.tags)}; {len(cmp.seeds)} seeds)\n")
             parts.append(markdown_table(header, body) + "\n")
             if diffs:
@@ -252,6 +268,13 @@ class SuiteReport:
     def write_csv(self, path: str | os.PathLike[str]) -> Path:
         """Write :meth:`rows` as CSV, atomically."""
         return write_table(self.rows(), self.columns(), path)
+
+
+def _least(cmp: Comparison, policy: str) -> float:
+    """The least of :data:`CLOSEST`'s metric over the seeds (NaN when no run has one)."""
+    values = np.asarray(cmp.values(policy, CLOSEST[0]), dtype=float)
+    values = values[np.isfinite(values)]
+    return float(values.min()) if values.size else math.nan
 
 
 def _difference(cmp: Comparison, a: str, b: str, metric: str) -> tuple[float, float]:

@@ -1,4 +1,4 @@
-"""Unicycles giving way to people in a world: commands picked from the reachable set.
+"""Unicycles giving way to people: commands picked from the reachable set.
 
 A unicycle tracks the navigator's planar velocity with the heading law of
 :func:`frontview.bodies.track_velocity`: it never reverses, it turns only
@@ -20,7 +20,9 @@ the walls over the horizon (the first step against the movers' step-safety
 half-planes, as :func:`frontview.world.step_is_safe`; later samples against
 the discs themselves), then, on ties, the one that ends nearest to where the
 reference leads and keeps a margin off the walls. Robots that are not
-threatened keep their command bit for bit.
+threatened keep their command bit for bit. Each robot looks only at the
+movers within its reach over the horizon. In the open plane there are no
+walls, and the robots pass through each other (``mates=False``).
 """
 
 from __future__ import annotations
@@ -32,12 +34,11 @@ import numpy as np
 
 from .._validate import FloatArray
 from ..bodies.unicycle import HEADING_GAIN, track_velocity
-from ..dynamics.unicycle import UnicycleLimits, unicycle_step
+from ..dynamics.unicycle import UnicycleLimits, modulo, unicycle_step
 from ..world._geometry import closest_points_on_segments
 from ..world.region import Region
-from .keep_clear import arc_hull
 
-__all__ = ["HORIZON", "WALL_MARGIN", "GiveWay", "give_way"]
+__all__ = ["HORIZON", "WALL_MARGIN", "GiveWay", "arc_hull", "give_way"]
 
 HORIZON = 1.5
 """Seconds over which a command is held and its consequences looked at."""
@@ -49,6 +50,7 @@ _SPEEDS = (0.5, 1.0)  # candidate speeds, fractions of max_speed
 _DIRECTIONS = 16  # candidate directions, evenly round the circle
 _TIE = 1e-9  # violations this close count as equal (m)
 _TWO_PI = 2.0 * math.pi
+_FAR = 1e9  # where padding movers stand (m): beyond every reach
 
 
 class GiveWay(NamedTuple):
@@ -74,11 +76,27 @@ class GiveWay(NamedTuple):
     cornered: np.ndarray
 
 
+def arc_hull(start: FloatArray, end: FloatArray) -> FloatArray:
+    """Points ``(M, 2, 2)`` whose hull with the start holds each unicycle's arc: its end
+    and the apex of its end tangents (as :mod:`frontview.sim.world_mode` checks them)."""
+    p = start[:, :2]
+    cx, cy = end[:, 0] - start[:, 0], end[:, 1] - start[:, 1]
+    dtheta = modulo(end[:, 2] - start[:, 2] + math.pi, _TWO_PI) - math.pi
+    reach = 0.5 * np.hypot(cx, cy) / np.maximum(np.cos(0.5 * dtheta), 1e-12)
+    ax, ay = np.cos(start[:, 2]), np.sin(start[:, 2])
+    reach[cx * ax + cy * ay < 0.0] *= -1.0  # reversing: the apex is behind
+    out = np.empty((len(start), 2, 2))
+    out[:, 0] = end[:, :2]
+    out[:, 1, 0] = p[:, 0] + reach * ax
+    out[:, 1, 1] = p[:, 1] + reach * ay
+    return out
+
+
 def give_way(
     state: FloatArray, command: FloatArray, reference: FloatArray, rows: np.ndarray,
     limits: UnicycleLimits, world: Region | None, radius: float, positions: FloatArray,
     max_speed: FloatArray, movers: tuple[FloatArray, FloatArray, FloatArray], dt: float,
-    *, horizon: float = HORIZON,
+    *, horizon: float = HORIZON, mates: bool = True,
 ) -> GiveWay:
     """Commands of the unicycles ``rows``, changed where they would run into a mover.
 
@@ -106,6 +124,9 @@ def give_way(
         The simulation step, s.
     horizon : float, optional
         Seconds ahead that are looked at (>= dt).
+    mates : bool, optional
+        Whether the robots keep clear of each other (default); False in the
+        open plane, where robots are points that pass through each other.
 
     Returns
     -------
@@ -119,22 +140,25 @@ def give_way(
     p = state[rows, :2]
     reach = radius + rk[None, :] + (max_speed[rows, None] + np.hypot(u[:, 0], u[:, 1])) * horizon
     gap = np.hypot(p[:, None, 0] - q[None, :, 0], p[:, None, 1] - q[None, :, 1])
-    rows = rows[(gap < reach).any(axis=1)]
+    within = gap < reach
+    keep = within.any(axis=1)
+    rows, gap, within = rows[keep], gap[keep], within[keep]
     if not len(rows):
         return GiveWay(command, none, none, none)
+    near = _Near.of(movers, gap, within)
     n_later = max(math.ceil((horizon - dt) / _SAMPLE - 1e-9), 0)
     # the navigator's reference, tracked as the body does, first: robots it keeps clear
     # keep their command as it is
     one = np.zeros(1, dtype=bool)
     own = _score(state[rows], reference[rows][:, None], one, one, rows, limits, world, radius,
-                 positions, max_speed, movers, dt, n_later, reference, horizon,
-                 first=command[rows][:, None])
+                 positions, max_speed, near, dt, n_later, reference, horizon,
+                 first=command[rows][:, None], mates=mates)
     # threatened: into a mover, a wall or a robot over the horizon, or a first step that
     # would be stopped (near people a robot heading for a wall or a robot gets room early)
     threatened = (own.viol[:, 0] > 0.0) | ~own.ok[:, 0]
     if not threatened.any():
         return GiveWay(command, none, none, none)
-    rows = rows[threatened]
+    rows, near = rows[threatened], near.take(threatened)
     vmax = _per(limits.max_speed, rows, len(positions))
     angle = np.arange(_DIRECTIONS) * (_TWO_PI / _DIRECTIONS)
     fan = np.column_stack([np.cos(angle), np.sin(angle)])
@@ -149,7 +173,7 @@ def give_way(
     halt = np.zeros(ref.shape[1], dtype=bool)
     halt[1] = True
     sc = _score(state[rows], ref, np.concatenate(back), halt, rows, limits, world, radius,
-                positions, max_speed, movers, dt, n_later, reference, horizon)
+                positions, max_speed, near, dt, n_later, reference, horizon, mates=mates)
     viol, cost, ok, first = sc.viol, sc.cost, sc.ok, sc.first
     worst = np.where(ok, np.maximum(viol, 0.0), np.inf)
     # an emergency stop only when it does strictly better than every way of driving on
@@ -189,6 +213,31 @@ def _per(value: object, rows: np.ndarray, m: int) -> FloatArray:
     return np.broadcast_to(np.asarray(value, dtype=np.float64), (m,))[rows]
 
 
+class _Near(NamedTuple):
+    """The movers within reach of each robot, ``(n, k)``; padding rows are far away."""
+
+    positions: FloatArray  # (n, k, 2)
+    velocities: FloatArray  # (n, k, 2)
+    radius: FloatArray  # (n, k)
+
+    @classmethod
+    def of(cls, movers: tuple[FloatArray, FloatArray, FloatArray], gap: FloatArray,
+           within: np.ndarray) -> _Near:
+        q, u, rk = movers
+        k = int(within.sum(axis=1).max())
+        pick = np.argsort(np.where(within, gap, np.inf), axis=1, kind="stable")[:, :k]
+        real = np.take_along_axis(within, pick, axis=1)
+        pos = np.where(real[..., None], q[pick], _FAR)
+        return cls(pos, np.where(real[..., None], u[pick], 0.0), np.where(real, rk[pick], 0.0))
+
+    def take(self, rows: np.ndarray) -> _Near:
+        return _Near(self.positions[rows], self.velocities[rows], self.radius[rows])
+
+    def repeat(self, c: int) -> _Near:
+        """Each robot's movers once per candidate, ``(n c, k)``."""
+        return _Near(*(np.repeat(a, c, axis=0) for a in self))
+
+
 class _Scores(NamedTuple):
     """What :func:`_score` finds for each candidate, ``(n, C)`` (``first``: ``(n, C, 2)``)."""
 
@@ -202,18 +251,20 @@ class _Scores(NamedTuple):
 def _score(
     state: FloatArray, ref: FloatArray, reverse: np.ndarray, halt: np.ndarray, rows: np.ndarray,
     limits: UnicycleLimits, world: Region | None, radius: float, positions: FloatArray,
-    max_speed: FloatArray, movers: tuple[FloatArray, FloatArray, FloatArray], dt: float,
+    max_speed: FloatArray, movers: _Near, dt: float,
     n_later: int, velocities: FloatArray, horizon: float, *, first: FloatArray | None = None,
+    mates: bool = True,
 ) -> _Scores:
     """Score candidates ``ref`` ``(n, C, 2)`` for the robots ``rows`` (states ``state``).
 
     A candidate is a planar velocity ``ref[:, c]`` tracked by :func:`_law`
     (backwards too where ``reverse[c]``) over the horizon, after a first step that
     is an emergency stop where ``halt[c]``; ``first`` replaces the commands of the
-    first step. Later samples count less the further ahead they are.
+    first step. Later samples count less the further ahead they are. Without
+    ``mates`` the other robots are not looked at.
     """
     n, c, _ = ref.shape
-    q, u, rk = movers
+    q, u, rk = movers.repeat(c)  # (n c, k, ...)
     who = np.repeat(rows, c)
     lim = limits.take(who)
     s0 = np.repeat(state, c, axis=0)
@@ -243,7 +294,8 @@ def _score(
         near = (de < reach).any(axis=0)
         if near.any():
             edges = np.ascontiguousarray(world.edges[near])
-    if len(positions) > 1:
+    mates = mates and len(positions) > 1
+    if mates:
         rel = positions[None, :, :] - state[:, None, :2]  # (n, M, 2)
         dist = np.hypot(rel[..., 0], rel[..., 1])
         dist[np.arange(n), rows] = np.inf
@@ -254,12 +306,12 @@ def _score(
         ok &= ~np.any(np.repeat(on, c, axis=0)[..., None] & (lhs > rhs[..., None] + 1e-12),
                       axis=(1, 2))
     # the movers: the first step against their step-safety half-planes
-    rel = q[None, :, :] - p0[:, None, :]
+    rel = q - p0[:, None, :]
     dist = np.hypot(rel[..., 0], rel[..., 1])
-    rr = radius + rk[None, :]
-    near = dist < rr + (vm[:, None] + np.hypot(u[:, 0], u[:, 1])[None, :]) * dt
+    rr = radius + rk
+    near = dist < rr + (vm[:, None] + np.hypot(u[..., 0], u[..., 1])) * dt
     nrm = rel / np.maximum(dist, 1e-300)[..., None]
-    lhs = np.einsum("ikc,ipc->ikp", nrm, d) - dt * (nrm * u[None]).sum(-1)[..., None]
+    lhs = np.einsum("ikc,ipc->ikp", nrm, d) - dt * (nrm * u).sum(-1)[..., None]
     over = np.where(near[..., None], lhs - (dist - rr)[..., None], -np.inf)
     step_viol = over.max(axis=(1, 2), initial=-np.inf)
     # then the horizon's samples: the discs themselves, the walls and the other robots
@@ -267,29 +319,28 @@ def _score(
     s, t = s1, dt
     viol = step_viol.copy()
     wall_pen = np.zeros(n * c)
-    mates = np.ones((n, len(positions)), dtype=bool)
-    mates[np.arange(n), rows] = False
-    mates = np.repeat(mates, c, axis=0)
+    others = np.ones((n, len(positions)), dtype=bool)
+    others[np.arange(n), rows] = False
+    others = np.repeat(others, c, axis=0)
     for _ in range(n_later):
         s = unicycle_step(s, _law(s, flat, back), lim, _SAMPLE).state
         t += _SAMPLE
         weight = 1.0 - 0.5 * t / horizon
         at = q + u * t
-        gap = np.hypot(s[:, None, 0] - at[None, :, 0], s[:, None, 1] - at[None, :, 1])
-        into = weight * (rr - gap).max(axis=1)
-        worst = into
+        gap = np.hypot(s[:, None, 0] - at[..., 0], s[:, None, 1] - at[..., 1])
+        worst = weight * (rr - gap).max(axis=1)
         if edges is not None:
             dw = closest_points_on_segments(s[:, :2], edges)[2].min(axis=1)
             worst = np.maximum(worst, weight * (radius - dw))
             wall_pen += np.maximum(radius + WALL_MARGIN - dw, 0.0) ** 2
-        if len(positions) > 1:
+        if mates:
             there = positions + velocities * t
             gap = np.hypot(s[:, None, 0] - there[None, :, 0], s[:, None, 1] - there[None, :, 1])
             worst = np.maximum(
-                worst, weight * np.where(mates, 2.0 * radius - gap, -np.inf).max(axis=1))
+                worst, weight * np.where(others, 2.0 * radius - gap, -np.inf).max(axis=1))
         viol = np.maximum(viol, worst)
     aim = state[:, :2] + ref[:, 0] * t  # where the first reference leads, (n, 2)
     miss = s[:, :2] - np.repeat(aim, c, axis=0)
     cost = (miss ** 2).sum(-1) + wall_pen
-    return _Scores(viol.reshape(n, c), cost.reshape(n, c),
-                   ok.reshape(n, c), cmd.reshape(n, c, 2), step_viol.reshape(n, c))
+    return _Scores(viol.reshape(n, c), cost.reshape(n, c), ok.reshape(n, c),
+                   cmd.reshape(n, c, 2), step_viol.reshape(n, c))

@@ -23,12 +23,15 @@ targets alone (robots are points here and still pass through each other,
 as in the open plane without personal space; the robot and target discs
 share ``s`` half and half), and the body tracks the safe velocity
 (:meth:`frontview.bodies.RobotBody.to_velocity`). Robots out of reach of
-every target keep their command bit for bit. A body that does not move
-exactly at its reference (a unicycle) has its actual step checked against
-the step-safety half-planes, as in :mod:`frontview.sim.world_mode`; when it
-fails (the body cannot yet turn or speed up to the safe velocity) the robot
-stops only if standing still leaves it farther from the targets' discs than
-its step does: against targets that walk on, stopping is no refuge.
+every target keep their command bit for bit. A unicycle cannot drive the safe
+velocity at once: as in worlds it picks among its reachable commands over a
+horizon (:func:`frontview.sim.give_way.give_way`, without walls, and without
+the other robots, which it passes through here). A body that does not move
+exactly at its reference and was not handled so has its actual step checked
+against the step-safety half-planes, as in :mod:`frontview.sim.world_mode`;
+when it fails (the body cannot yet turn or speed up to the safe velocity) the
+robot stops only if standing still leaves it farther from the targets' discs
+than its step does: against targets that walk on, stopping is no refuge.
 
 **What the guarantee assumes**: every target moves straight at the believed
 velocity within a step (true of the simulator's sampled paths with perfect
@@ -47,8 +50,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._validate import FloatArray
-from ..dynamics.unicycle import modulo
 from ..world.avoidance import safe_velocities, step_is_safe
+from .give_way import arc_hull, give_way
 from .team import Team
 
 __all__ = ["Movers", "open_plane_step"]
@@ -73,22 +76,6 @@ class Movers:
     def as_tuple(self) -> tuple[FloatArray, FloatArray, FloatArray]:
         """``(positions, velocities, radius)``: the avoidance's ``movers`` argument."""
         return self.positions, self.velocities, self.radius
-
-
-def arc_hull(start: FloatArray, end: FloatArray) -> FloatArray:
-    """Points ``(M, 2, 2)`` whose hull with the start holds each unicycle's arc: its end
-    and the apex of its end tangents (as :mod:`frontview.sim.world_mode` checks them)."""
-    p = start[:, :2]
-    cx, cy = end[:, 0] - start[:, 0], end[:, 1] - start[:, 1]
-    dtheta = modulo(end[:, 2] - start[:, 2] + math.pi, _TWO_PI) - math.pi
-    reach = 0.5 * np.hypot(cx, cy) / np.maximum(np.cos(0.5 * dtheta), 1e-12)
-    ax, ay = np.cos(start[:, 2]), np.sin(start[:, 2])
-    reach[cx * ax + cy * ay < 0.0] *= -1.0  # reversing: the apex is behind
-    out = np.empty((len(start), 2, 2))
-    out[:, 0] = end[:, :2]
-    out[:, 1, 0] = p[:, 0] + reach * ax
-    out[:, 1, 1] = p[:, 1] + reach * ay
-    return out
 
 
 def open_plane_step(
@@ -150,10 +137,19 @@ def open_plane_step(
     changed = np.any(safe_v != wanted, axis=1)
     if changed.any():
         command = np.where(changed[:, None], team.to_velocity(view, safe_v, dt), command)
-    out, moved, turned = team.step(state, command, dt, ~alive)
-    check = near & ~team.exact_velocity
+    # a unicycle cannot drive the safe velocity at once: it picks among its reachable
+    # commands over a horizon, as in worlds (give_way; robots pass through each other here)
+    halt, handled, stops = ~alive, np.zeros(len(p), dtype=bool), 0
+    uni = near & (np.asarray(team.kinds) == "unicycle")
+    if uni.any():
+        way = give_way(view, command, safe_v, np.flatnonzero(uni), team.limits, None, r, p,
+                       max_speed, (q, u, rk), dt, mates=False)
+        command, handled, halt = way.command, way.handled, halt | way.stop
+        stops = int(way.stop.sum())
+    out, moved, turned = team.step(state, command, dt, halt)
+    check = near & ~team.exact_velocity & ~handled
     if not check.any():
-        return out, moved, turned, 0
+        return out, moved, turned, stops
     mine, _, _ = team.step(view, command, dt, ~alive)  # the step the robots predict
     hull = arc_hull(view, mine)
     dtheta = np.abs(np.remainder(mine[:, 2] - view[:, 2] + math.pi, _TWO_PI) - math.pi)
@@ -164,17 +160,18 @@ def open_plane_step(
                                max_speed[which], None, dt=dt, movers=copies)
     unsafe = check & (~safe | (dtheta >= math.pi)) & np.any(mine[:, :2] != view[:, :2], axis=1)
     if not unsafe.any():
-        return out, moved, turned, 0
+        return out, moved, turned, stops
     # against targets that walk on, standing still is no refuge: a robot stops only when
     # that leaves it farther inside the discs' complement than the step it cannot make safe
     ahead = q + u * dt
     stop = unsafe & (_margin(view[:, :2], ahead, space) > _margin(mine[:, :2], ahead, space))
     if not stop.any():
-        return out, moved, turned, 0
+        return out, moved, turned, stops
     out = out.copy()
     out[stop, :3] = state[stop, :3]
     out[stop, 3:] = 0.0
-    return out, np.where(stop, 0.0, moved), np.where(stop, 0.0, turned), int(stop.sum())
+    return (out, np.where(stop, 0.0, moved), np.where(stop, 0.0, turned),
+            stops + int(stop.sum()))
 
 
 def _margin(points: FloatArray, centres: FloatArray, space: float) -> FloatArray:

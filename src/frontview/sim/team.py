@@ -41,6 +41,7 @@ class Team:
 
     def __init__(self, kinds: Sequence[str], limits: UnicycleLimits) -> None:
         self.kinds = tuple(kinds)
+        self.limits = limits
         m = len(self.kinds)
         names = list(dict.fromkeys(self.kinds))
         self.groups: list[tuple[RobotBody, np.ndarray | None]] = []

@@ -75,8 +75,7 @@ from ..world.avoidance import _steps_safe, step_is_safe
 from ..world.navigation import NavigationParams, Navigator
 from ..world.occupancy import OccupancyMap
 from ..world.region import Region
-from .give_way import GiveWay, give_way
-from .keep_clear import arc_hull
+from .give_way import GiveWay, arc_hull, give_way
 from .team import Team
 
 __all__ = ["WorldDriver", "default_navigation"]
