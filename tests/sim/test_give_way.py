@@ -88,6 +88,15 @@ def test_a_person_walking_at_a_standing_robot_is_given_way_to_by_reversing():
     assert way.command[0, 0] < 0.0 or abs(way.command[0, 1]) > 0.0
 
 
+def _people_and_commands(rng, state, near, spread):
+    """People within ``spread`` of the points ``near`` (one each), walking anywhere, and
+    random references with their tracking commands."""
+    q = near + rng.uniform(-spread, spread, near.shape)
+    u = rng.uniform(-0.35, 0.35, near.shape)
+    reference = rng.uniform(-0.6, 0.6, (len(state), 2))
+    return q, u, reference, track_velocity(state, reference)
+
+
 @settings(max_examples=40, deadline=None)
 @given(seed=st.integers(0, 2**31 - 1), k=st.integers(1, 4))
 def test_property_the_chosen_step_is_safe_from_walls_and_robots(seed, k):
@@ -99,10 +108,7 @@ def test_property_the_chosen_step_is_safe_from_walls_and_robots(seed, k):
     pos[:, 1] = np.clip(pos[:, 1], R + 1e-3, 4 - R - 1e-3)
     state = np.column_stack([pos, rng.uniform(-math.pi, math.pi, m), rng.uniform(0, 0.6, m),
                              rng.uniform(-6, 6, m)])
-    q = pos[0] + rng.uniform(-1.0, 1.0, (k, 2))
-    u = rng.uniform(-0.35, 0.35, (k, 2))
-    reference = rng.uniform(-0.6, 0.6, (m, 2))
-    command = track_velocity(state, reference)
+    q, u, reference, command = _people_and_commands(rng, state, pos[[0] * k], 1.0)
     way = give_way(state, command, reference, np.arange(m), LIMITS, ROOM, R, pos,
                    np.full(m, 0.6), _movers(q, u), DT)
     changed = np.flatnonzero(np.any(way.command != command, axis=1))
@@ -123,10 +129,7 @@ def test_property_people_out_of_reach_change_nothing(seed, k):
     pos = np.column_stack([rng.uniform(0.5, 5.5, m), rng.uniform(0.5, 3.5, m)])
     state = np.column_stack([pos, rng.uniform(-math.pi, math.pi, m), rng.uniform(0, 0.6, m),
                              np.zeros(m)])
-    q = pos[rng.integers(0, m, k)] + rng.uniform(-0.8, 0.8, (k, 2))
-    u = rng.uniform(-0.35, 0.35, (k, 2))
-    reference = rng.uniform(-0.6, 0.6, (m, 2))
-    command = track_velocity(state, reference)
+    q, u, reference, command = _people_and_commands(rng, state, pos[rng.integers(0, m, k)], 0.8)
     far_q, far_u = np.array([[40.0, 40.0], [-30.0, 5.0]]), np.array([[0.3, 0.0], [0.0, -0.3]])
     mine = give_way(state, command, reference, np.arange(m), LIMITS, ROOM, R, pos,
                     np.full(m, 0.6), _movers(q, u), DT)
