@@ -88,6 +88,19 @@ def test_a_person_walking_at_a_standing_robot_is_given_way_to_by_reversing():
     assert way.command[0, 0] < 0.0 or abs(way.command[0, 1]) > 0.0
 
 
+def _spots(rng, m):
+    """``m`` random positions in the room, 0.5 m from its walls."""
+    return np.column_stack([rng.uniform(0.5, 5.5, m), rng.uniform(0.5, 3.5, m)])
+
+
+def _moving(rng, pos, *, spin):
+    """Unicycle states at ``pos``: random headings and speeds, turning (``spin``) or not."""
+    m = len(pos)
+    turn = rng.uniform(-6, 6, m) if spin else np.zeros(m)
+    return np.column_stack([pos, rng.uniform(-math.pi, math.pi, m), rng.uniform(0, 0.6, m),
+                            turn])
+
+
 def _people_and_commands(rng, state, near, spread):
     """People within ``spread`` of the points ``near`` (one each), walking anywhere, and
     random references with their tracking commands."""
@@ -101,13 +114,11 @@ def _people_and_commands(rng, state, near, spread):
 @given(seed=st.integers(0, 2**31 - 1), k=st.integers(1, 4))
 def test_property_the_chosen_step_is_safe_from_walls_and_robots(seed, k):
     rng = np.random.default_rng(seed)
-    m = 3
-    pos = np.column_stack([rng.uniform(0.5, 5.5, m), rng.uniform(0.5, 3.5, m)])
+    m, pos = 3, _spots(rng, 3)
     pos[1] = pos[0] + [0.31 * math.cos(seed), 0.31 * math.sin(seed)]  # a neighbour touching
     pos[:, 0] = np.clip(pos[:, 0], R + 1e-3, 6 - R - 1e-3)
     pos[:, 1] = np.clip(pos[:, 1], R + 1e-3, 4 - R - 1e-3)
-    state = np.column_stack([pos, rng.uniform(-math.pi, math.pi, m), rng.uniform(0, 0.6, m),
-                             rng.uniform(-6, 6, m)])
+    state = _moving(rng, pos, spin=True)
     q, u, reference, command = _people_and_commands(rng, state, pos[[0] * k], 1.0)
     way = give_way(state, command, reference, np.arange(m), LIMITS, ROOM, R, pos,
                    np.full(m, 0.6), _movers(q, u), DT)
@@ -125,10 +136,8 @@ def test_property_people_out_of_reach_change_nothing(seed, k):
     # each robot looks only at the people within its reach over the horizon: adding people
     # far from every robot, before and after the others, gives the same commands
     rng = np.random.default_rng(seed)
-    m = 3
-    pos = np.column_stack([rng.uniform(0.5, 5.5, m), rng.uniform(0.5, 3.5, m)])
-    state = np.column_stack([pos, rng.uniform(-math.pi, math.pi, m), rng.uniform(0, 0.6, m),
-                             np.zeros(m)])
+    m, pos = 3, _spots(rng, 3)
+    state = _moving(rng, pos, spin=False)
     q, u, reference, command = _people_and_commands(rng, state, pos[rng.integers(0, m, k)], 0.8)
     far_q, far_u = np.array([[40.0, 40.0], [-30.0, 5.0]]), np.array([[0.3, 0.0], [0.0, -0.3]])
     mine = give_way(state, command, reference, np.arange(m), LIMITS, ROOM, R, pos,
