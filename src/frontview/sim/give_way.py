@@ -319,9 +319,10 @@ def _score(
     s, t = s1, dt
     viol = step_viol.copy()
     wall_pen = np.zeros(n * c)
-    others = np.ones((n, len(positions)), dtype=bool)
-    others[np.arange(n), rows] = False
-    others = np.repeat(others, c, axis=0)
+    if mates:
+        others = np.ones((n, len(positions)), dtype=bool)
+        others[np.arange(n), rows] = False
+        others = np.repeat(others, c, axis=0)
     for _ in range(n_later):
         s = unicycle_step(s, _law(s, flat, back), lim, _SAMPLE).state
         t += _SAMPLE

@@ -140,7 +140,7 @@ def open_plane_step(
     # a unicycle cannot drive the safe velocity at once: it picks among its reachable
     # commands over a horizon, as in worlds (give_way; robots pass through each other here)
     halt, handled, stops = ~alive, np.zeros(len(p), dtype=bool), 0
-    uni = near & (np.asarray(team.kinds) == "unicycle")
+    uni = near & team.unicycle
     if uni.any():
         way = give_way(view, command, safe_v, np.flatnonzero(uni), team.limits, None, r, p,
                        max_speed, (q, u, rk), dt, mates=False)

@@ -52,6 +52,7 @@ class Team:
             else:
                 picked = np.flatnonzero(np.array(self.kinds) == name)
                 self.groups.append((cls(limits.take(picked)), picked))
+        self.unicycle = np.array(self.kinds) == "unicycle"  # the robots give_way steers
         self.exact_velocity = np.zeros(m, dtype=bool)
         for body, rows in self.groups:
             self.exact_velocity[slice(None) if rows is None else rows] = body.exact_velocity

@@ -323,7 +323,7 @@ class WorldDriver:
         override: FloatArray | None, team: Team, movers: Any, dt: float,
     ) -> GiveWay:
         """Unicycle commands that give way to the movers (:func:`~frontview.sim.give_way`)."""
-        rows = alive & (np.asarray(team.kinds) == "unicycle")
+        rows = alive & team.unicycle
         if override is not None:
             rows &= np.isnan(override[:, 0])
         if not rows.any():
