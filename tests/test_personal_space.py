@@ -81,6 +81,29 @@ def test_space_zero_changes_nothing_and_bad_arguments_raise():
         clear_goals(goals, [[0.0, 0.0, 0.0]], [0, 1], SPEC, 0.5)
     with pytest.raises(InputShapeError, match="goals"):
         clear_goals([0.0, 0.1], [[0.0, 0.0, 0.0]], [0], SPEC, 0.5)
+    with pytest.raises(ParameterError, match="lookahead must be a finite number >= 0"):
+        clear_goals(goals, [[0.0, 0.0, 0.0]], [0], SPEC, 0.5, lookahead=-1.0)
+    with pytest.raises(InputShapeError, match="velocities"):
+        clear_goals(goals, [[0.0, 0.0, 0.0]], [0], SPEC, 0.5, velocities=[[0.1, 0.0]] * 2,
+                    lookahead=3.0)
+
+
+def test_a_goal_where_another_target_walks_moves_out_of_its_path():
+    # robot 0 films target 0 from (0, 1); target 1 is 1.2 m east of that goal, walking west
+    # at 0.4 m/s: clear of the 0.5 m discs now and 1.5 s on (0.6 m away), on the goal 3 s
+    # on. With a 3 s lookahead the goal leaves the later discs too
+    goals = np.array([[0.0, 1.0]])
+    targets = np.array([[0.0, 0.0, math.pi / 2], [1.2, 1.0, math.pi]])
+    velocities = np.array([[0.0, 0.0], [-0.4, 0.0]])
+    now = clear_goals(goals, targets, [0, -1], SPEC, 0.5, velocities=velocities)
+    assert np.array_equal(now, goals)  # no lookahead: the discs where they are now
+    out = clear_goals(goals, targets, [0, -1], SPEC, 0.5, velocities=velocities, lookahead=3.0)
+    later = targets[1, :2] + velocities[1] * np.array([[0.0], [1.5], [3.0]])
+    assert not np.array_equal(out, goals)
+    assert outside_discs(out, later, 0.5).all() and outside_discs(out, targets[:, :2], 0.5).all()
+    # the walker in robot 0's own group walks with it: the goal stays
+    mine = clear_goals(goals, targets, [0, 0], SPEC, 0.5, velocities=velocities, lookahead=3.0)
+    assert np.array_equal(mine, goals)
 
 
 coord = st.floats(-2.0, 2.0, allow_nan=False)

@@ -16,7 +16,12 @@ candidate must be outside every disc and, in a world, ``clearance`` from
 every wall with a line of sight to each of its group's targets. Among them
 the one with the highest eq. (5) for the robot's group wins, the nearest to
 the original goal on a tie; a robot without a group (an idle one) takes the
-nearest. A goal already outside every disc is left as it is.
+nearest. A goal already outside every disc is left as it is. With the targets'
+velocities and a ``lookahead``, a goal also keeps out of the discs of the
+targets outside its robot's group where they will be halfway and all the way
+through it, walking on straight (the simulator looks :data:`LOOKAHEAD`
+ahead): robots do not wait where people are heading (where a pocket between
+them would close round a robot). Its own group walks with it.
 
 Examples
 --------
@@ -50,13 +55,16 @@ from .evaluation import ViewSpec, evaluate_combined
 from .world.region import Region
 from .world.visibility import line_of_sight
 
-__all__ = ["MARGIN", "N_ANGLES", "clear_goals", "outside_discs"]
+__all__ = ["LOOKAHEAD", "MARGIN", "N_ANGLES", "clear_goals", "outside_discs"]
 
 MARGIN = 0.01
 """The simulator places and avoids at ``s (1 + MARGIN)``: a unicycle that cannot yet
 turn or speed up to its safe velocity makes a step a little short of safe, and
 that lag then eats into the margin (5 mm at ``s = 0.5`` m), not into ``s``."""
 
+LOOKAHEAD = 3.0
+"""Seconds ahead over which the simulator keeps goals out of where the other targets walk
+(:func:`clear_goals`' ``lookahead``)."""
 N_ANGLES = 32
 """Candidates on each disc's boundary and on each ring around a goal."""
 _OUT = 1e-9
@@ -128,6 +136,7 @@ def _candidates(goal: FloatArray, centres: FloatArray, facing: FloatArray, space
 def clear_goals(
     goals: Any, targets: Any, observer: Any, spec: ViewSpec, space: float, *,
     world: Region | None = None, clearance: float = 0.0, n_angles: int = N_ANGLES,
+    velocities: Any = None, lookahead: float = 0.0,
 ) -> FloatArray:
     """Goals moved out of every target's personal-space disc (see the module docstring).
 
@@ -151,6 +160,14 @@ def clear_goals(
         How far goals keep from walls, m (>= 0).
     n_angles : int
         Candidates per circle (>= 4).
+    velocities : array_like, shape (K, 2), optional
+        The targets' believed velocities; with ``lookahead``, a goal keeps out
+        of the discs of the targets outside its robot's group also where they
+        will be halfway and all the way through the next ``lookahead`` seconds,
+        walking on straight: a robot does not wait where people are heading (a
+        pocket between them closes round it). Its own group walks with it.
+    lookahead : float
+        Seconds (>= 0; default 0: the discs where the targets are now).
 
     Returns
     -------
@@ -186,7 +203,22 @@ def clear_goals(
                                  f"got {value!r}")
     if not isinstance(n_angles, int) or isinstance(n_angles, bool) or n_angles < 4:
         raise ParameterError(f"clear_goals: n_angles must be an int >= 4, got {n_angles!r}")
+    if not isinstance(lookahead, (int, float)) or isinstance(lookahead, bool) or not (
+            math.isfinite(lookahead) and lookahead >= 0.0):
+        raise ParameterError(f"clear_goals: lookahead must be a finite number >= 0, "
+                             f"got {lookahead!r}")
     known = ~np.isnan(tgt[:, :2]).any(axis=1)
+    ahead = np.empty((0, 3))
+    ahead_obs = np.empty(0, dtype=np.int64)
+    if velocities is not None and lookahead > 0.0:
+        vel = np.asarray(velocities, dtype=np.float64)
+        if vel.shape != (len(tgt), 2):
+            raise InputShapeError(f"velocities must have shape ({len(tgt)}, 2), "
+                                  f"got {vel.shape}")
+        go = known & np.isfinite(vel).all(axis=1) & (np.hypot(vel[:, 0], vel[:, 1]) > 0.0)
+        ahead = np.concatenate([np.column_stack([tgt[go, :2] + vel[go] * (f * lookahead),
+                                                 tgt[go, 2]]) for f in (0.5, 1.0)])
+        ahead_obs = np.tile(obs[go].astype(np.int64), 2)
     tgt, obs = tgt[known], obs[known].astype(np.int64)
     if space == 0.0 or not len(tgt):
         return g
@@ -194,8 +226,13 @@ def clear_goals(
     has = ~np.isnan(g[:, 0])
     blocked = np.zeros(len(g), dtype=bool)
     blocked[has] = ~outside_discs(g[has], centres, space)
+    if len(ahead):
+        gap = np.hypot(g[:, None, 0] - ahead[None, :, 0], g[:, None, 1] - ahead[None, :, 1])
+        theirs = ahead_obs[None, :] != np.arange(len(g))[:, None]
+        blocked |= has & ((gap < space) & theirs).any(axis=1)
     for i in np.flatnonzero(blocked):
-        g[i] = _best(g[i], tgt, tgt[obs == i], spec, space, world, clearance, n_angles)
+        discs = np.concatenate([tgt, ahead[ahead_obs != i]]) if len(ahead) else tgt
+        g[i] = _best(g[i], discs, tgt[obs == i], spec, space, world, clearance, n_angles)
     return g
 
 

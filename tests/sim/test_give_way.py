@@ -202,3 +202,105 @@ def test_kernels_and_numpy_give_the_same_run_among_people(monkeypatch):
     np.testing.assert_allclose(fast.robots, slow.robots, rtol=0, atol=1e-6)
     assert fast.meta["cornered"] == slow.meta["cornered"]
     assert fast.meta["emergency_stops"] == slow.meta["emergency_stops"]
+
+
+def _pocket(**options):
+    """Four people 1.2 m north, south, east and west of a standing robot walk at it at
+    0.08 m/s (open plane, discs of 0.5 m, the robot at the generator's 0.25 m/s): the gaps
+    between them close 6 s in, a person reaches it at 8.75 s. Returns the step of the
+    first give-way and the least distance over 15 s of closed loop."""
+    limits = UnicycleLimits(max_speed=0.25)
+    state = np.zeros((1, 5))
+    dirs = np.array([[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0]])
+    q, u = 1.2 * dirs, -0.08 * dirs
+    first, closest, memory = None, math.inf, None
+    for i in range(300):
+        way = give_way(state, np.zeros((1, 2)), np.zeros((1, 2)), np.arange(1), limits, None,
+                       0.0, state[:, :2], np.full(1, 0.25), (q, u, np.full(4, 0.5)), DT,
+                       mates=False, previous=memory, **options)
+        if first is None and way.handled[0]:
+            first = i
+        memory = way.choice
+        state = unicycle_step(state, way.command, limits, DT,
+                              halt=way.stop if way.stop.any() else None).state
+        q = q + u * DT
+        closest = min(closest, float(np.hypot(*(q - state[0, :2]).T).min()))
+    return first, closest
+
+
+def test_a_robot_in_a_closing_pocket_leaves_while_a_way_out_is_open():
+    # looking only HORIZON ahead, the robot waits until a person is about to reach it; by
+    # then the gaps have closed and the four walk into it
+    first, closest = _pocket(escape=module.HORIZON, after=0.0)
+    assert first * DT > 6.0 and closest < 0.25
+    # with the escape horizon and the drive on beyond it, it goes while a gap is open,
+    # diagonally between two of them, and keeps the discs
+    first, closest = _pocket()
+    assert first * DT < 4.0 and closest >= 0.5
+
+
+def test_a_robot_with_a_way_out_keeps_its_command():
+    # the same person, the robot 1.2 m further west: a violation within ESCAPE, but it can
+    # still leave after its command's first step, so the command is kept bit for bit
+    state = np.array([[4.6, 0.2, 0.0, 0.0, 0.0]])
+    command = np.zeros((1, 2))
+    way = _way(state, command, [[0.0, 0.0]], _movers([5.45, 0.9], [0.0, -0.15]))
+    assert way.command is command and not way.handled.any()
+    assert (way.choice == -1).all()
+
+
+def _mirror(c):
+    """The fan candidate mirrored across the robot's heading (east): direction k <-> -k."""
+    block, k = divmod(c - 3, module._DIRECTIONS)
+    return 3 + block * module._DIRECTIONS + (-k) % module._DIRECTIONS
+
+
+def test_a_robot_keeps_the_way_out_it_took_while_it_stays_as_good():
+    # a person walks straight at a standing robot: turning off north or south is equally
+    # good. Told the last step's choice, the robot keeps it; choosing afresh each step it
+    # might switch sides every step and turn on the spot
+    state = np.array([[3.0, 2.0, 0.0, 0.0, 0.0]])
+    movers = _movers([3.8, 2.0], [-0.3, 0.0])
+    fresh = _way(state, np.zeros((1, 2)), [[0.0, 0.0]], movers)
+    c = int(fresh.choice[0])
+    assert fresh.handled[0] and c > 2
+    other = _mirror(c)
+    assert other != c
+    kept = give_way(state, np.zeros((1, 2)), np.zeros((1, 2)), np.arange(1), LIMITS, ROOM, R,
+                    state[:, :2], np.full(1, 0.6), movers, DT, previous=np.array([other]))
+    assert kept.choice[0] == other
+    assert np.allclose(kept.command[0], fresh.command[0] * [1.0, -1.0], atol=1e-9)
+
+
+def test_a_robot_leaves_a_kept_way_out_that_a_person_catches_up_on():
+    # already inside the disc of a person following at 0.32 m/s, the robot drives on at half
+    # speed (its last choice). Every candidate shares the present violation, but at half
+    # speed the person gains on it all the horizon long: it takes a faster way
+    state = np.array([[3.0, 2.0, 0.0, 0.3, 0.0]])
+    movers = _movers([2.6, 2.0], [0.32, 0.0])
+    slow = 3  # the fan's first block: half speed, forward, heading east
+    way = give_way(state, np.array([[0.3, 0.0]]), np.array([[0.3, 0.0]]), np.arange(1), LIMITS,
+                   ROOM, R, state[:, :2], np.full(1, 0.6), movers, DT, previous=np.array([slow]))
+    assert way.handled[0] and way.choice[0] != slow
+    assert way.command[0, 0] > 0.3
+
+
+def test_a_robots_own_target_is_left_out_beyond_the_escape_horizon():
+    # a slow robot (0.1 m/s) leads the target it films, 0.6 m ahead of it, both walking
+    # north at 0.1 m/s (open plane, 0.5 m disc). Over ESCAPE the gap holds; standing where
+    # any candidate ends, the target walking on would reach it, so for a target it does
+    # not film there is no way out. Its own target walks with it: left out beyond ESCAPE,
+    # the command is kept, as when nothing is looked at beyond ESCAPE
+    limits = UnicycleLimits(max_speed=0.1, max_turn_rate=2 * math.pi)
+    state = np.array([[0.0, 0.6, math.pi / 2, 0.1, 0.0]])
+    command = np.array([[0.1, 0.0]])
+
+    def way(**options):
+        return give_way(state, command, np.array([[0.0, 0.1]]), np.arange(1), limits, None, 0.0,
+                        state[:, :2], np.full(1, 0.1), _movers([0.0, 0.0], [0.0, 0.1], 0.5), DT,
+                        mates=False, **options)
+
+    other, own, blind = way(watchers=np.array([-1])), way(watchers=np.array([0])), way(after=0.0)
+    assert other.handled[0]
+    assert own.command is command and not own.handled[0]
+    assert blind.command is command and not blind.handled[0]

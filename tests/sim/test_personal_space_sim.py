@@ -136,6 +136,19 @@ def test_open_plane_unicycles_among_random_walkers_keep_the_clearance(seed):
     assert closest is not None and closest >= 0.5
 
 
+def test_a_unicycle_a_person_walks_into_a_corner_leaves_while_it_can():
+    # suite v3 world-few, seed 2: robot 5 films a person walking south to the wall near the
+    # south-east corner, from between the person and the wall. Looking 1.5 s ahead it saw
+    # the trap too late, turned on the spot between two ways out, and was pinned in the
+    # corner (0.431 m). It now leaves while a way out is open (give_way's escape horizon)
+    # and keeps to the way it took
+    member = {m.name: m for m in SUITES["v3"]}["world-few"]
+    cfg = GeneratorConfig.from_dict({**member.generator, "duration": 55.0})
+    trace = simulate(generate_scenario(cfg, seed=2).scenario, seed=2)
+    closest = min_target_distance(trace)
+    assert closest is not None and closest >= 0.5
+
+
 def test_crossing_without_personal_space_comes_closer():
     closest = [compute_metrics(simulate(_crossing(s, 0.0), seed=s)).min_target_distance
                for s in range(5)]

@@ -6,22 +6,32 @@ towards the reference, and an emergency stop froze it where it was. Giving
 way to a person that walks on, this could pin it against a wall facing into
 it, and the person walked into it (issue 16).
 
-:func:`give_way` replaces the command of a unicycle only when the step it
-would make, held for a short horizon, brings it closer to a mover (a person,
-moving straight at its velocity) than the mover's disc allows. Then it tries a
+:func:`give_way` replaces the command of a unicycle when the step it would
+make, held for a short horizon (:data:`HORIZON`), brings it closer to a mover
+(a person, moving straight at its velocity) than the mover's disc allows; or
+when that is clear but, after the command's first step, no candidate keeps
+:data:`SLACK` clear any more over the longer :data:`ESCAPE` horizon and
+:data:`AFTER` seconds of standing where it ends (a pocket closing
+round the robot in a crowd, a person walking it into a corner): the robot
+leaves while a way out is still open, not once it has closed. Then it tries a
 fixed set of commands over the unicycle's whole range (forward, reverse,
 standing, turning either way, turning in place), moves each through the
 unicycle's own dynamics (:func:`frontview.dynamics.unicycle_step`: the speed
-and turn limits, the acceleration ramps) over the horizon, and keeps those
-whose first step lies in the step-safety set of walls and robots (the check
-:meth:`~frontview.sim.world_mode.WorldDriver.step` makes afterwards). Among
-them it takes the command of least worst violation of the movers' discs and of
-the walls over the horizon (the first step against the movers' step-safety
-half-planes, as :func:`frontview.world.step_is_safe`; later samples against
-the discs themselves), then, on ties, the one that ends nearest to where the
-reference leads and keeps a margin off the walls. Robots that are not
+and turn limits, the acceleration ramps) over the escape horizon, and keeps
+those whose first step lies in the step-safety set of walls and robots (the
+check :meth:`~frontview.sim.world_mode.WorldDriver.step` makes afterwards).
+Among them it takes the command of least worst violation of the movers' discs
+and of the walls (the first step against the movers' step-safety half-planes,
+as :func:`frontview.world.step_is_safe`; later samples against the discs
+themselves; beyond them, the discs walking on past where it ends, in closed
+form, at half weight), then of least violation summed over the horizon (inside a disc
+already, the worst is the present one whatever the robot does), then the one
+that ends nearest to where the reference leads and keeps a margin off the
+walls. A robot keeps the candidate it took on the last step while that stays
+within :data:`COMMIT` of the best: one that switches between two ways out
+every step turns on the spot and takes neither. Robots that are not
 threatened keep their command bit for bit. Each robot looks only at the
-movers within its reach over the horizon. In the open plane there are no
+movers within its reach over the horizons. In the open plane there are no
 walls, and the robots pass through each other (``mates=False``).
 """
 
@@ -38,13 +48,27 @@ from ..dynamics.unicycle import UnicycleLimits, modulo, unicycle_step
 from ..world._geometry import closest_points_on_segments
 from ..world.region import Region
 
-__all__ = ["HORIZON", "WALL_MARGIN", "GiveWay", "arc_hull", "give_way"]
+__all__ = ["AFTER", "COMMIT", "ESCAPE", "HORIZON", "SLACK", "WALL_MARGIN", "GiveWay", "arc_hull",
+           "give_way"]
 
 HORIZON = 1.5
-"""Seconds over which a command is held and its consequences looked at."""
+"""Seconds within which a command that runs into a mover is replaced."""
+AFTER = 5.0
+"""Seconds beyond the escape horizon over which each candidate stands where it ended while
+the movers walk on, checked in closed form at half weight: a way out must lead somewhere
+(standing in a pocket that closes later is no way out)."""
+ESCAPE = 3.0
+"""Seconds over which the candidates are held and looked at, and over which a way out
+must stay open after the command's first step (else it is replaced too)."""
 WALL_MARGIN = 0.1
 """Metres beyond the robot's radius kept off walls while giving way (room to turn and
 reverse)."""
+SLACK = 0.03
+"""Metres (weighted) by which a way out must keep clear of every disc: a robot that leaves
+only when the last way out is closing leaves along its edge."""
+COMMIT = 0.01
+"""Metres of worst violation a robot's last candidate may lose to the best and still be
+kept."""
 _SAMPLE = 0.1  # s between the horizon's samples after the first step
 _SPEEDS = (0.5, 1.0)  # candidate speeds, fractions of max_speed
 _DIRECTIONS = 16  # candidate directions, evenly round the circle
@@ -68,12 +92,16 @@ class GiveWay(NamedTuple):
     cornered : ndarray of bool, shape (M,)
         Robots with no command whose step is safe from walls and robots and keeps to
         the movers' step-safety half-planes (the guarantee cannot hold for them).
+    choice : ndarray of int, shape (M,)
+        The candidate each handled robot took (-1: none); passed back as
+        ``previous`` on the next step, it is kept while it stays near the best.
     """
 
     command: FloatArray
     handled: np.ndarray
     stop: np.ndarray
     cornered: np.ndarray
+    choice: np.ndarray
 
 
 def arc_hull(start: FloatArray, end: FloatArray) -> FloatArray:
@@ -96,7 +124,8 @@ def give_way(
     state: FloatArray, command: FloatArray, reference: FloatArray, rows: np.ndarray,
     limits: UnicycleLimits, world: Region | None, radius: float, positions: FloatArray,
     max_speed: FloatArray, movers: tuple[FloatArray, FloatArray, FloatArray], dt: float,
-    *, horizon: float = HORIZON, mates: bool = True,
+    *, horizon: float = HORIZON, escape: float = ESCAPE, mates: bool = True,
+    previous: np.ndarray | None = None, after: float = AFTER, watchers: np.ndarray | None = None,
 ) -> GiveWay:
     """Commands of the unicycles ``rows``, changed where they would run into a mover.
 
@@ -123,10 +152,26 @@ def give_way(
     dt : float
         The simulation step, s.
     horizon : float, optional
-        Seconds ahead that are looked at (>= dt).
+        A command that runs into a mover within this many seconds is replaced (>= dt).
+    escape : float, optional
+        Seconds over which candidates are held and scored (>= horizon); a command
+        is replaced too when, after its first step, no candidate held this long
+        keeps clear (a pocket closing round the robot, a person pinning it to a
+        wall).
     mates : bool, optional
         Whether the robots keep clear of each other (default); False in the
         open plane, where robots are points that pass through each other.
+    after : float, optional
+        Seconds beyond ``escape`` over which each candidate stands where it ended while
+        the movers walk on, checked in closed form (:data:`AFTER`; 0: not looked at).
+    watchers : ndarray of int, shape (K,), optional
+        The robot that films each mover (-1: none); a robot's own targets walk
+        with it, and are left out of what it checks beyond ``escape``.
+    previous : ndarray of int, shape (M,), optional
+        The last step's :attr:`GiveWay.choice`: a robot keeps its candidate
+        while it does at most :data:`COMMIT` worse than the best (a robot that
+        switches between two ways out every step turns on the spot and takes
+        neither).
 
     Returns
     -------
@@ -136,53 +181,66 @@ def give_way(
     m = len(positions)
     none = np.zeros(m, dtype=bool)
     if not len(rows) or not len(q):
-        return GiveWay(command, none, none, none)
+        return GiveWay(command, none, none, none, np.full(m, -1))
     p = state[rows, :2]
-    reach = radius + rk[None, :] + (max_speed[rows, None] + np.hypot(u[:, 0], u[:, 1])) * horizon
+    long = max(escape, horizon)
+    reach = radius + rk[None, :] + (max_speed[rows, None] + np.hypot(u[:, 0], u[:, 1])) * (
+        long + after)
     gap = np.hypot(p[:, None, 0] - q[None, :, 0], p[:, None, 1] - q[None, :, 1])
     within = gap < reach
     keep = within.any(axis=1)
     rows, gap, within = rows[keep], gap[keep], within[keep]
     if not len(rows):
-        return GiveWay(command, none, none, none)
-    near = _Near.of(movers, gap, within)
-    n_later = max(math.ceil((horizon - dt) / _SAMPLE - 1e-9), 0)
+        return GiveWay(command, none, none, none, np.full(m, -1))
+    mine = (np.zeros(gap.shape, dtype=bool) if watchers is None
+            else np.asarray(watchers)[None, :] == rows[:, None])
+    near = _Near.of(movers, gap, within, mine)
+    n_later = max(math.ceil((long - dt) / _SAMPLE - 1e-9), 0)
     # the navigator's reference, tracked as the body does, first: robots it keeps clear
     # keep their command as it is
     one = np.zeros(1, dtype=bool)
     own = _score(state[rows], reference[rows][:, None], one, one, rows, limits, world, radius,
-                 positions, max_speed, near, dt, n_later, reference, horizon,
-                 first=command[rows][:, None], mates=mates)
-    # threatened: into a mover, a wall or a robot over the horizon, or a first step that
-    # would be stopped (near people a robot heading for a wall or a robot gets room early)
-    threatened = (own.viol[:, 0] > 0.0) | ~own.ok[:, 0]
+                 positions, max_speed, near, dt, n_later, reference, long,
+                 first=command[rows][:, None], mates=mates, soon=horizon, after=after)
+    # threatened: into a mover, a wall or a robot soon, or a first step that would be
+    # stopped (near people a robot heading for a wall or a robot gets room early)
+    threatened = (own.soon[:, 0] > 0.0) | ~own.ok[:, 0]
+    # or clear for now but not later: threatened too if no way out stays open after the
+    # first step
+    later = ~threatened & (own.viol[:, 0] > 0.0)
+    if later.any():
+        threatened[later] = ~_way_out(own.stepped[later, 0], rows[later], near.take(later),
+                                      limits, world, radius, positions, max_speed, dt, long,
+                                      reference, mates, after)
     if not threatened.any():
-        return GiveWay(command, none, none, none)
+        return GiveWay(command, none, none, none, np.full(m, -1))
     rows, near = rows[threatened], near.take(threatened)
-    vmax = _per(limits.max_speed, rows, len(positions))
-    angle = np.arange(_DIRECTIONS) * (_TWO_PI / _DIRECTIONS)
-    fan = np.column_stack([np.cos(angle), np.sin(angle)])
-    # the reference as tracked; an emergency stop (then standing); braking to a stand
-    refs = [reference[rows][:, None], np.zeros((len(rows), 2, 2))]
-    back = [np.zeros(3, dtype=bool)]
-    for share in _SPEEDS:
-        for reverse in (False, True):
-            refs.append(fan[None] * (share * vmax)[:, None, None])
-            back.append(np.full(_DIRECTIONS, reverse))
-    ref = np.concatenate(refs, axis=1)  # (n, C, 2)
-    halt = np.zeros(ref.shape[1], dtype=bool)
-    halt[1] = True
-    sc = _score(state[rows], ref, np.concatenate(back), halt, rows, limits, world, radius,
-                positions, max_speed, near, dt, n_later, reference, horizon, mates=mates)
+    ref, back, halt = _candidates(reference[rows], _per(limits.max_speed, rows, len(positions)))
+    sc = _score(state[rows], ref, back, halt, rows, limits, world, radius,
+                positions, max_speed, near, dt, n_later, reference, long, mates=mates,
+                after=after)
     viol, cost, ok, first = sc.viol, sc.cost, sc.ok, sc.first
     worst = np.where(ok, np.maximum(viol, 0.0), np.inf)
     # an emergency stop only when it does strictly better than every way of driving on
     moving = np.delete(worst, 1, axis=1).min(axis=1)
     worst[:, 1] = np.where(worst[:, 1] < moving - _TIE, worst[:, 1], np.inf)
     best = worst.min(axis=1, keepdims=True)
-    # least violation first; among (near) equals, the cheapest
-    pick = np.argmin(np.where(worst <= best + _TIE, cost, np.inf), axis=1)
+    # least worst violation first; among (near) equals, the least violation summed over
+    # the horizon (inside a disc already, the worst is the present one whatever the
+    # robot does), then the cheapest
+    tied = worst <= best + _TIE
+    total = np.where(tied, sc.total, np.inf)
+    tied &= total <= total.min(axis=1, keepdims=True) + _TIE
+    pick = np.argmin(np.where(tied, cost, np.inf), axis=1)
     usable = np.isfinite(best[:, 0])
+    if previous is not None:
+        last = previous[rows]
+        keep = (last > 1) & usable  # the emergency stop and the reference are not kept
+        at = np.where(keep, last, 0)
+        i = np.arange(len(rows))
+        keep &= (worst[i, at] <= best[:, 0] + COMMIT) & (sc.total[i, at]
+                                                          <= sc.total[i, pick] + COMMIT)
+        pick = np.where(keep, at, pick)
     out = command.copy()
     chosen = first[np.arange(len(rows)), pick]
     out[rows[usable]] = chosen[usable]
@@ -190,7 +248,55 @@ def give_way(
     handled[rows[usable]] = True
     stop[rows[usable & (pick == 1)]] = True
     cornered[rows] = ~np.any(ok & (sc.step <= 0.0), axis=1)
-    return GiveWay(out, handled, stop, cornered)
+    choice = np.full(m, -1)
+    choice[rows[usable]] = pick[usable]
+    return GiveWay(out, handled, stop, cornered, choice)
+
+
+def _candidates(reference: FloatArray, vmax: FloatArray,
+                ) -> tuple[FloatArray, np.ndarray, np.ndarray]:
+    """Candidate references ``(n, C, 2)``, which of them may reverse and which halt: the
+    reference as tracked; an emergency stop (then standing); braking to a stand; the fan
+    of directions at two speeds, forward only and reversing too."""
+    n = len(reference)
+    angle = np.arange(_DIRECTIONS) * (_TWO_PI / _DIRECTIONS)
+    fan = np.column_stack([np.cos(angle), np.sin(angle)])
+    refs = [reference[:, None], np.zeros((n, 2, 2))]
+    back = [np.zeros(3, dtype=bool)]
+    for share in _SPEEDS:
+        for reverse in (False, True):
+            refs.append(fan[None] * (share * vmax)[:, None, None])
+            back.append(np.full(_DIRECTIONS, reverse))
+    halt = np.zeros(3 + 4 * _DIRECTIONS, dtype=bool)
+    halt[1] = True
+    return np.concatenate(refs, axis=1), np.concatenate(back), halt
+
+
+def _way_out(
+    state: FloatArray, rows: np.ndarray, movers: _Near, limits: UnicycleLimits,
+    world: Region | None, radius: float, positions: FloatArray, max_speed: FloatArray,
+    dt: float, long: float, reference: FloatArray, mates: bool, after: float,
+) -> np.ndarray:
+    """Whether some candidate, from ``state`` (one step ahead), keeps :data:`SLACK` clear of
+    the movers (one step on), the walls and the robots until ``long`` seconds from now, and
+    of the movers for ``after`` seconds more, standing there."""
+    ahead = movers.ahead(dt)
+    n_later = max(math.ceil((long - 2.0 * dt) / _SAMPLE - 1e-9), 0)
+    ref, back, halt = _candidates(reference[rows], _per(limits.max_speed, rows, len(positions)))
+    sc = _score(state, ref, back, halt, rows, limits, world, radius, positions, max_speed,
+                ahead, dt, n_later, reference, long, mates=mates, after=after)
+    return np.asarray(np.any(sc.ok & (sc.viol <= -SLACK), axis=1))
+
+
+def _closest_pass(end: FloatArray, q: FloatArray, u: FloatArray, span: float) -> FloatArray:
+    """Least distance ``(n, C, k)`` from robots standing at ``end`` ``(n, C, 2)`` of movers
+    at ``q`` ``(n, k, 2)`` walking on at ``u`` over the next ``span`` seconds."""
+    r = q[:, None] - end[:, :, None, :]
+    w = np.broadcast_to(u[:, None], r.shape)
+    ww = (w * w).sum(-1)
+    tau = np.clip(-(r * w).sum(-1) / np.maximum(ww, 1e-300), 0.0, span)
+    closest = r + w * tau[..., None]
+    return np.asarray(np.hypot(closest[..., 0], closest[..., 1]))
 
 
 def _law(state: FloatArray, ref: FloatArray, reverse: np.ndarray) -> FloatArray:
@@ -219,23 +325,26 @@ class _Near(NamedTuple):
     positions: FloatArray  # (n, k, 2)
     velocities: FloatArray  # (n, k, 2)
     radius: FloatArray  # (n, k)
+    own: np.ndarray  # (n, k): the robot films this mover (it walks with it)
 
     @classmethod
     def of(cls, movers: tuple[FloatArray, FloatArray, FloatArray], gap: FloatArray,
-           within: np.ndarray) -> _Near:
+           within: np.ndarray, mine: np.ndarray) -> _Near:
+        """``mine`` ``(n, K)``: which movers each robot films."""
         q, u, rk = movers
         k = int(within.sum(axis=1).max())
         pick = np.argsort(np.where(within, gap, np.inf), axis=1, kind="stable")[:, :k]
         real = np.take_along_axis(within, pick, axis=1)
         pos = np.where(real[..., None], q[pick], _FAR)
-        return cls(pos, np.where(real[..., None], u[pick], 0.0), np.where(real, rk[pick], 0.0))
+        return cls(pos, np.where(real[..., None], u[pick], 0.0), np.where(real, rk[pick], 0.0),
+                   real & np.take_along_axis(mine, pick, axis=1))
 
     def take(self, rows: np.ndarray) -> _Near:
-        return _Near(self.positions[rows], self.velocities[rows], self.radius[rows])
+        return _Near(*(a[rows] for a in self))
 
-    def repeat(self, c: int) -> _Near:
-        """Each robot's movers once per candidate, ``(n c, k)``."""
-        return _Near(*(np.repeat(a, c, axis=0) for a in self))
+    def ahead(self, dt: float) -> _Near:
+        """The movers ``dt`` seconds on."""
+        return self._replace(positions=self.positions + self.velocities * dt)
 
 
 class _Scores(NamedTuple):
@@ -246,6 +355,9 @@ class _Scores(NamedTuple):
     ok: np.ndarray  # first step in the step-safety set of walls and robots, turn < pi
     first: FloatArray  # the first step's command
     step: FloatArray  # the first step's violation of the movers' half-planes (m)
+    soon: FloatArray  # worst violation up to ``soon`` seconds ahead (m)
+    total: FloatArray  # violations summed over the horizon's samples (m)
+    stepped: FloatArray  # the state after the first step, (n, C, 5)
 
 
 def _score(
@@ -253,7 +365,7 @@ def _score(
     limits: UnicycleLimits, world: Region | None, radius: float, positions: FloatArray,
     max_speed: FloatArray, movers: _Near, dt: float,
     n_later: int, velocities: FloatArray, horizon: float, *, first: FloatArray | None = None,
-    mates: bool = True,
+    mates: bool = True, soon: float = 0.0, after: float = AFTER,
 ) -> _Scores:
     """Score candidates ``ref`` ``(n, C, 2)`` for the robots ``rows`` (states ``state``).
 
@@ -264,7 +376,7 @@ def _score(
     ``mates`` the other robots are not looked at.
     """
     n, c, _ = ref.shape
-    q, u, rk = movers.repeat(c)  # (n c, k, ...)
+    q, u, rk = movers.positions, movers.velocities, movers.radius  # (n, k, ...): per robot
     who = np.repeat(rows, c)
     lim = limits.take(who)
     s0 = np.repeat(state, c, axis=0)
@@ -277,7 +389,6 @@ def _score(
     d = hull - p0[:, None, :]
     dtheta = np.remainder(s1[:, 2] - s0[:, 2] + math.pi, _TWO_PI) - math.pi
     ok = np.abs(dtheta) < math.pi
-    vm = max_speed[who]
     # step safety against walls and the other robots (step_is_safe's half-planes)
     edges = None
     if world is not None and len(world.edges):
@@ -305,19 +416,24 @@ def _score(
         rhs = np.repeat(0.5 * (dist - 2.0 * radius), c, axis=0)
         ok &= ~np.any(np.repeat(on, c, axis=0)[..., None] & (lhs > rhs[..., None] + 1e-12),
                       axis=(1, 2))
-    # the movers: the first step against their step-safety half-planes
-    rel = q - p0[:, None, :]
+    # the movers: the first step against their step-safety half-planes (the candidates
+    # of a robot differ only in their displacements d); shapes (n, C, k, 2 points)
+    rel = q - state[:, None, :2]
     dist = np.hypot(rel[..., 0], rel[..., 1])
     rr = radius + rk
-    near = dist < rr + (vm[:, None] + np.hypot(u[..., 0], u[..., 1])) * dt
+    near = dist < rr + (max_speed[rows, None] + np.hypot(u[..., 0], u[..., 1])) * dt
     nrm = rel / np.maximum(dist, 1e-300)[..., None]
-    lhs = np.einsum("ikc,ipc->ikp", nrm, d) - dt * (nrm * u).sum(-1)[..., None]
-    over = np.where(near[..., None], lhs - (dist - rr)[..., None], -np.inf)
-    step_viol = over.max(axis=(1, 2), initial=-np.inf)
+    lhs = (np.einsum("nkx,ncpx->nckp", nrm, d.reshape(n, c, 2, 2))
+           - dt * (nrm * u).sum(-1)[:, None, :, None])
+    over = np.where(near[:, None, :, None], lhs - (dist - rr)[:, None, :, None], -np.inf)
+    step_viol = over.max(axis=(2, 3), initial=-np.inf).reshape(-1)
+    rr = rr[:, None, :]  # (n, 1, k)
     # then the horizon's samples: the discs themselves, the walls and the other robots
     # (moving on at their references); what is further ahead counts less (less certain)
     s, t = s1, dt
     viol = step_viol.copy()
+    near_viol = step_viol.copy()
+    total = np.maximum(step_viol, 0.0)
     wall_pen = np.zeros(n * c)
     if mates:
         others = np.ones((n, len(positions)), dtype=bool)
@@ -327,9 +443,10 @@ def _score(
         s = unicycle_step(s, _law(s, flat, back), lim, _SAMPLE).state
         t += _SAMPLE
         weight = 1.0 - 0.5 * t / horizon
-        at = q + u * t
-        gap = np.hypot(s[:, None, 0] - at[..., 0], s[:, None, 1] - at[..., 1])
-        worst = weight * (rr - gap).max(axis=1)
+        at = (q + u * t)[:, None]  # (n, 1, k, 2)
+        sp = s.reshape(n, c, 1, -1)
+        gap = np.hypot(sp[..., 0] - at[..., 0], sp[..., 1] - at[..., 1])
+        worst = weight * (rr - gap).max(axis=2).reshape(-1)
         if edges is not None:
             dw = closest_points_on_segments(s[:, :2], edges)[2].min(axis=1)
             worst = np.maximum(worst, weight * (radius - dw))
@@ -340,8 +457,20 @@ def _score(
             worst = np.maximum(
                 worst, weight * np.where(others, 2.0 * radius - gap, -np.inf).max(axis=1))
         viol = np.maximum(viol, worst)
+        total += np.maximum(worst, 0.0)
+        if t <= soon + 1e-9:
+            near_viol = np.maximum(near_viol, worst)
+    if after > 0.0:  # beyond the horizon: standing where it ends, the movers walking on
+        gap = _closest_pass(s[:, :2].reshape(n, c, 2), q + u * t, u, after)
+        # a robot's own targets walk with it: not a pocket closing round it
+        gap = np.where(movers.own[:, None, :], np.inf, gap)
+        worst = 0.5 * (rr - gap).max(axis=2).reshape(-1)
+        viol = np.maximum(viol, worst)
+        total += np.maximum(worst, 0.0)
     aim = state[:, :2] + ref[:, 0] * t  # where the first reference leads, (n, 2)
     miss = s[:, :2] - np.repeat(aim, c, axis=0)
     cost = (miss ** 2).sum(-1) + wall_pen
     return _Scores(viol.reshape(n, c), cost.reshape(n, c), ok.reshape(n, c),
-                   cmd.reshape(n, c, 2), step_viol.reshape(n, c))
+                   cmd.reshape(n, c, 2), step_viol.reshape(n, c), near_viol.reshape(n, c),
+                   total.reshape(n, c),
+                   s1.reshape(n, c, -1))

@@ -25,8 +25,9 @@ share ``s`` half and half), and the body tracks the safe velocity
 (:meth:`frontview.bodies.RobotBody.to_velocity`). Robots out of reach of
 every target keep their command bit for bit. A unicycle cannot drive the safe
 velocity at once: as in worlds it picks among its reachable commands over a
-horizon (:func:`frontview.sim.give_way.give_way`, without walls, and without
-the other robots, which it passes through here). A body that does not move
+horizon, and leaves a closing pocket of targets while a way out is open
+(:func:`frontview.sim.give_way.give_way`, without walls, and without the
+other robots, which it passes through here). A body that does not move
 exactly at its reference and was not handled so has its actual step checked
 against the step-safety half-planes, as in :mod:`frontview.sim.world_mode`;
 when it fails (the body cannot yet turn or speed up to the safe velocity) the
@@ -51,7 +52,7 @@ import numpy as np
 
 from .._validate import FloatArray
 from ..world.avoidance import safe_velocities, step_is_safe
-from .give_way import arc_hull, give_way
+from .give_way import ESCAPE, arc_hull, give_way
 from .team import Team
 
 __all__ = ["Movers", "open_plane_step"]
@@ -67,11 +68,13 @@ any reach, and near enough that coordinates keep sub-nanometre precision."""
 
 @dataclass(frozen=True)
 class Movers:
-    """Targets as the avoidance sees them: positions and velocities ``(K, 2)``, radii ``(K,)``."""
+    """Targets as the avoidance sees them: positions and velocities ``(K, 2)``, radii ``(K,)``,
+    and the robot filming each (``watcher``, -1: none; None: not known)."""
 
     positions: FloatArray
     velocities: FloatArray
     radius: FloatArray
+    watcher: np.ndarray | None = None
 
     def as_tuple(self) -> tuple[FloatArray, FloatArray, FloatArray]:
         """``(positions, velocities, radius)``: the avoidance's ``movers`` argument."""
@@ -81,6 +84,7 @@ class Movers:
 def open_plane_step(
     team: Team, state: FloatArray, view: FloatArray, command: FloatArray, alive: np.ndarray,
     dt: float, max_speed: FloatArray, space: float, movers: Movers,
+    memory: np.ndarray | None = None,
 ) -> tuple[FloatArray, FloatArray, FloatArray, int]:
     """One open-plane step that keeps every robot ``space`` from every target.
 
@@ -102,6 +106,10 @@ def open_plane_step(
     movers : Movers
         The believed targets; the robots count as discs of ``space / 2``, so
         ``movers.radius`` should be at least the other half.
+    memory : ndarray of int, shape (M,), optional
+        The candidates the unicycles took on the last step
+        (:attr:`frontview.sim.give_way.GiveWay.choice`, -1: none), updated in
+        place: the simulator keeps one per run, so a robot keeps to its way out.
 
     Returns
     -------
@@ -113,12 +121,18 @@ def open_plane_step(
     q, u, rk = movers.positions, movers.velocities, movers.radius
     r = 0.5 * space
     if not len(q):
+        if memory is not None:
+            memory[:] = -1
         out, moved, turned = team.step(state, command, dt, ~alive)
         return out, moved, turned, 0
     gap = np.hypot(p[:, None, 0] - q[None, :, 0], p[:, None, 1] - q[None, :, 1])
     closing = max_speed[:, None] + np.hypot(u[:, 0], u[:, 1])[None, :]
     near = alive & (gap < r + rk[None, :] + closing * max(_TAU, dt)).any(axis=1)
-    if not near.any():
+    # unicycles look further ahead (give_way's escape horizon)
+    uni = alive & team.unicycle & (gap < r + rk[None, :] + closing * max(ESCAPE, dt)).any(axis=1)
+    if memory is not None and not uni.any():
+        memory[:] = -1
+    if not (near | uni).any():
         out, moved, turned = team.step(state, command, dt, ~alive)
         return out, moved, turned, 0
     predicted, _, _ = team.step(view, command, dt, ~alive)
@@ -132,20 +146,23 @@ def open_plane_step(
         np.tile(rk, len(rows)),
     )
     safe_v = wanted.copy()
-    safe_v[rows] = safe_velocities(p[rows] + shift, wanted[rows], r, max_speed[rows], None,
-                                   dt=dt, obstacle_time_horizon=_TAU, movers=copies)
+    if len(rows):
+        safe_v[rows] = safe_velocities(p[rows] + shift, wanted[rows], r, max_speed[rows], None,
+                                       dt=dt, obstacle_time_horizon=_TAU, movers=copies)
     changed = np.any(safe_v != wanted, axis=1)
     if changed.any():
         command = np.where(changed[:, None], team.to_velocity(view, safe_v, dt), command)
     # a unicycle cannot drive the safe velocity at once: it picks among its reachable
     # commands over a horizon, as in worlds (give_way; robots pass through each other here)
     halt, handled, stops = ~alive, np.zeros(len(p), dtype=bool), 0
-    uni = near & team.unicycle
     if uni.any():
         way = give_way(view, command, safe_v, np.flatnonzero(uni), team.limits, None, r, p,
-                       max_speed, (q, u, rk), dt, mates=False)
+                       max_speed, (q, u, rk), dt, mates=False, previous=memory,
+                       watchers=movers.watcher)
         command, handled, halt = way.command, way.handled, halt | way.stop
         stops = int(way.stop.sum())
+        if memory is not None:
+            memory[:] = way.choice
     out, moved, turned = team.step(state, command, dt, halt)
     check = near & ~team.exact_velocity & ~handled
     if not check.any():

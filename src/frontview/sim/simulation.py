@@ -61,7 +61,7 @@ from ..evaluation import ViewSpec
 from ..perception.base import TrackerBase
 from ..perception.estimator import PerfectTargets
 from ..perception.localizer import PerfectLocalizer
-from ..personal_space import MARGIN, clear_goals
+from ..personal_space import LOOKAHEAD, MARGIN, clear_goals
 from ..rng import Seed, make_rng
 from ..targets.base import MotionModel
 from ..targets.visitors import Traffic
@@ -396,6 +396,7 @@ class Simulation:
         # the targets as believed at the last plan (old-style estimators): time, poses, velocity
         self._belief: tuple[float, FloatArray, FloatArray] | None = None
         self._clear_stops = 0
+        self._give_way = np.full(self.n_robots, -1)  # give_way's last candidates
         self._started = True
         return self.state
 
@@ -666,13 +667,13 @@ class Simulation:
         if self._driver is not None:
             self._driver.learn(seen_now)
             goals = self._driver.idle_goals(self._believed[:, :2], goals, alive)
-        goals = self._clear(goals, seen_now, observer[present])
+        velocity = _velocity(estimate, self._last_estimate, self.config.plan_dt)
+        goals = self._clear(goals, seen_now, observer[present], velocity[present])
         self._goals, self._observer = goals, observer
         if self.config.goal_motion == "extrapolate":
             self._goal_vel = self._goal_velocities(estimate, self._last_estimate)
         if self.personal_space > 0.0:
-            self._belief = (t, estimate, _velocity(estimate, self._last_estimate,
-                                                   self.config.plan_dt))
+            self._belief = (t, estimate, velocity)
         self._last_estimate, self._plan = estimate, plan
 
     def _plan_tracks(self, t: float, tracking: TrackingLoop) -> None:
@@ -689,18 +690,22 @@ class Simulation:
         if self._driver is not None:
             self._driver.learn(seen_now)
             goals = self._driver.idle_goals(self._believed[:, :2], goals, alive)
-        self._goals = self._clear(goals, seen_now, tracking.plan_observer)
+        self._goals = self._clear(goals, seen_now, tracking.plan_observer,
+                                  np.asarray(conf.velocity[:, :2], dtype=np.float64))
         if self.config.goal_motion == "extrapolate":
             self._goal_vel = tracking.goal_velocities(goals)
         self._plan = plan
 
-    def _clear(self, goals: FloatArray, believed: FloatArray, observer: Any) -> FloatArray:
-        """The plan's goals moved out of the believed targets' personal space (if any)."""
+    def _clear(self, goals: FloatArray, believed: FloatArray, observer: Any,
+               velocities: FloatArray) -> FloatArray:
+        """The plan's goals moved out of the believed targets' personal space (if any), now
+        and where the others walk over the next :data:`~frontview.personal_space.LOOKAHEAD`."""
         if self.personal_space == 0.0 or not len(believed):
             return goals
         clearance = 0.0 if self._driver is None else self._driver.clearance
         return clear_goals(goals, believed, observer, self.spec, self._keep,
-                           world=self.world, clearance=clearance)
+                           world=self.world, clearance=clearance, velocities=velocities,
+                           lookahead=LOOKAHEAD)
 
     def _movers(self) -> Movers:
         """The present targets as the team believes them now, for the avoidance.
@@ -719,19 +724,23 @@ class Simulation:
         if self.tracking is not None:
             conf = self.tracking.tracks.confirmed_tracks()
             pos, vel = conf.positions(t), np.array(conf.velocity[:, :2], dtype=np.float64)
+            watcher = self.tracking.watchers(t)
         elif isinstance(self.estimator, PerfectTargets):
             now, then = self._paths[i, :, :2], self._paths[min(i + 1, len(self._paths) - 1), :, :2]
             here, there = ~np.isnan(now[:, 0]), ~np.isnan(then[:, 0])
             pos = np.where(here[:, None], now, then)[here | there]
             vel = np.where((here & there)[:, None], (then - now) / dt, 0.0)[here | there]
+            watcher = self._observer[here | there]
         elif self._belief is None:
             pos, vel = np.empty((0, 2)), np.empty((0, 2))
+            watcher = np.empty(0, dtype=np.int64)
         else:
             t0, est, est_vel = self._belief
             known = ~np.isnan(est[:, 0])
             pos, vel = est[known, :2] + est_vel[known] * (t - t0), est_vel[known]
+            watcher = self._observer[known]
         # a walking target's disc grows by what it walks while a unicycle turns round
-        return Movers(pos, vel, base + self._react * np.hypot(vel[:, 0], vel[:, 1]))
+        return Movers(pos, vel, base + self._react * np.hypot(vel[:, 0], vel[:, 1]), watcher)
 
     def _tick(self) -> None:
         """One integration step: sense (and plan), pan, record, move."""
@@ -799,15 +808,18 @@ class Simulation:
                 vmax = np.broadcast_to(np.asarray(self.limits.max_speed, dtype=np.float64),
                                        (self.n_robots,))
                 new, moved, turned, stops = open_plane_step(
-                    self.team, state, view, command, alive, dt, vmax, self._keep, self._movers())
+                    self.team, state, view, command, alive, dt, vmax, self._keep, self._movers(),
+                    memory=self._give_way)
                 self._clear_stops += stops
             else:
                 new, moved, turned = self.team.step(state, command, dt, ~alive)
         else:  # the navigator's velocity, tracked by each body (world_mode)
-            movers = None if space == 0.0 else self._movers().as_tuple()
+            near = None if space == 0.0 else self._movers()
             new, moved, turned = self._driver.step(
                 state, goals, alive, dt, self.team, over,
-                believed=None if self._perfect_poses else self._believed, movers=movers)
+                believed=None if self._perfect_poses else self._believed,
+                movers=None if near is None else near.as_tuple(),
+                watchers=None if near is None else near.watcher)
         self._state = new
         draw = energy_draw(moved, turned, dt, self.battery, asleep=self._asleep(goals))
         capacity = self.battery.capacity

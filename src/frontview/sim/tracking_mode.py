@@ -185,6 +185,10 @@ class TrackingLoop:
             robot[known] = self.plan_observer[where[known]]
         return pos, robot
 
+    def watchers(self, t: float) -> np.ndarray:
+        """The robot watching each confirmed track at ``t`` (J,), -1: none."""
+        return self._current(t)[1]
+
     def aims(self, t: float, alive: np.ndarray) -> FloatArray:
         """Aim point of each robot ``(M, 2)``: its live tracks' centroid at ``t`` (NaN: none)."""
         pos, robot = self._current(t)

@@ -21,7 +21,8 @@ Driving (:class:`WorldDriver`)
     check makes an emergency stop instead: it stays where it is, with its
     speeds set to zero. Among movers (personal space), a unicycle that the
     tracked reference would bring into a mover's disc (or a wall, or a robot)
-    within a short horizon takes its command from :func:`frontview.sim.give_way.give_way`
+    within a short horizon, or that would leave itself no way out over a longer
+    one, takes its command from :func:`frontview.sim.give_way.give_way`
     instead: the least violation over commands across its reachable set (turning
     on the spot, reversing, and an emergency stop among them), first steps safe
     from walls and robots; an emergency stop there still turns on the spot
@@ -133,6 +134,7 @@ class WorldDriver:
         self.emergency_stops = 0
         self.mover_stops = 0  # of which for movers alone (standing still was better)
         self.cornered = 0  # robot-steps with no way to keep to the movers' step-safety sets
+        self._choice: np.ndarray | None = None  # give_way's last candidates
 
     def _check_start(self, p: FloatArray) -> None:
         r = self.params.radius
@@ -234,7 +236,7 @@ class WorldDriver:
     def step(
         self, state: FloatArray, goals: FloatArray, alive: np.ndarray, dt: float, team: Team,
         override: FloatArray | None = None, *, believed: FloatArray | None = None,
-        movers: Any = None,
+        movers: Any = None, watchers: np.ndarray | None = None,
     ) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Move the team one step towards ``goals`` (NaN: hold) without collisions.
 
@@ -259,6 +261,9 @@ class WorldDriver:
             robots keep clear of without their reacting (see
             :func:`frontview.world.safe_velocities`), in the navigator and
             in the emergency-stop check.
+        watchers : ndarray of int, shape (K,), optional
+            The robot that films each mover (-1: none), for
+            :func:`~frontview.sim.give_way.give_way`.
 
         Returns
         -------
@@ -282,7 +287,7 @@ class WorldDriver:
         command = team.to_velocity(view, v, dt)
         halt, handled = ~alive, None
         if movers is not None and len(movers[0]):
-            way = self._give_way(view, command, v, alive, override, team, movers, dt)
+            way = self._give_way(view, command, v, alive, override, team, movers, dt, watchers)
             command, handled = way.command, way.handled
             self.cornered += int(way.cornered.sum())
             if way.stop.any():
@@ -321,6 +326,7 @@ class WorldDriver:
     def _give_way(
         self, view: FloatArray, command: FloatArray, v: FloatArray, alive: np.ndarray,
         override: FloatArray | None, team: Team, movers: Any, dt: float,
+        watchers: np.ndarray | None = None,
     ) -> GiveWay:
         """Unicycle commands that give way to the movers (:func:`~frontview.sim.give_way`)."""
         rows = alive & team.unicycle
@@ -328,11 +334,17 @@ class WorldDriver:
             rows &= np.isnan(override[:, 0])
         if not rows.any():
             none = np.zeros(len(rows), dtype=bool)
-            return GiveWay(command, none, none, none)
+            self._choice = None
+            return GiveWay(command, none, none, none, np.full(len(rows), -1))
         q, u = np.asarray(movers[0], dtype=float), np.asarray(movers[1], dtype=float)
         rk = np.broadcast_to(np.asarray(movers[2], dtype=float), (len(q),))
-        return give_way(view, command, v, np.flatnonzero(rows), self.limits, self.world,
-                        self.params.radius, view[:, :2], self.vmax, (q, u, rk), dt)
+        if self._choice is None or len(self._choice) != len(view):
+            self._choice = np.full(len(view), -1)
+        way = give_way(view, command, v, np.flatnonzero(rows), self.limits, self.world,
+                       self.params.radius, view[:, :2], self.vmax, (q, u, rk), dt,
+                       previous=self._choice, watchers=watchers)
+        self._choice = way.choice
+        return way
 
     def _emergency_stops(
         self, state: FloatArray, out: FloatArray, moved: FloatArray, turned: FloatArray,
