@@ -292,11 +292,11 @@ def _closest_pass(end: FloatArray, q: FloatArray, u: FloatArray, span: float) ->
     """Least distance ``(n, C, k)`` from robots standing at ``end`` ``(n, C, 2)`` of movers
     at ``q`` ``(n, k, 2)`` walking on at ``u`` over the next ``span`` seconds."""
     r = q[:, None] - end[:, :, None, :]
-    w = np.broadcast_to(u[:, None], r.shape)
+    w = u[:, None]  # (n, 1, k, 2): the same walk for every candidate
     ww = (w * w).sum(-1)
     tau = np.clip(-(r * w).sum(-1) / np.maximum(ww, 1e-300), 0.0, span)
     closest = r + w * tau[..., None]
-    return np.asarray(np.hypot(closest[..., 0], closest[..., 1]))
+    return np.hypot(closest[..., 0], closest[..., 1])
 
 
 def _law(state: FloatArray, ref: FloatArray, reverse: np.ndarray) -> FloatArray:

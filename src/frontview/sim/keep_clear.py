@@ -120,9 +120,11 @@ def open_plane_step(
     p = view[:, :2]
     q, u, rk = movers.positions, movers.velocities, movers.radius
     r = 0.5 * space
+    # the last step's choices go to give_way; robots it does not handle now choose none
+    previous = None if memory is None else memory.copy()
+    if memory is not None:
+        memory[:] = -1
     if not len(q):
-        if memory is not None:
-            memory[:] = -1
         out, moved, turned = team.step(state, command, dt, ~alive)
         return out, moved, turned, 0
     gap = np.hypot(p[:, None, 0] - q[None, :, 0], p[:, None, 1] - q[None, :, 1])
@@ -130,8 +132,6 @@ def open_plane_step(
     near = alive & (gap < r + rk[None, :] + closing * max(_TAU, dt)).any(axis=1)
     # unicycles look further ahead (give_way's escape horizon)
     uni = alive & team.unicycle & (gap < r + rk[None, :] + closing * max(ESCAPE, dt)).any(axis=1)
-    if memory is not None and not uni.any():
-        memory[:] = -1
     if not (near | uni).any():
         out, moved, turned = team.step(state, command, dt, ~alive)
         return out, moved, turned, 0
@@ -157,7 +157,7 @@ def open_plane_step(
     halt, handled, stops = ~alive, np.zeros(len(p), dtype=bool), 0
     if uni.any():
         way = give_way(view, command, safe_v, np.flatnonzero(uni), team.limits, None, r, p,
-                       max_speed, (q, u, rk), dt, mates=False, previous=memory,
+                       max_speed, (q, u, rk), dt, mates=False, previous=previous,
                        watchers=movers.watcher)
         command, handled, halt = way.command, way.handled, halt | way.stop
         stops = int(way.stop.sum())
