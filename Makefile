@@ -27,7 +27,8 @@ lint: $(STAMP)
 	$(PY) -m mypy
 
 test: lint
-	MPLBACKEND=Agg $(PY) -m pytest
+	# one worker per core (pytest-xdist); a worker takes the next test when it is free
+	MPLBACKEND=Agg $(PY) -m pytest -n auto --dist worksteal
 
 bench: $(STAMP)
 	$(PY) -m frontview bench
