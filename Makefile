@@ -27,8 +27,10 @@ lint: $(STAMP)
 	$(PY) -m mypy
 
 test: lint
-	# one worker per core (pytest-xdist); a worker takes the next test when it is free
-	MPLBACKEND=Agg $(PY) -m pytest -n auto --dist worksteal
+	# one worker per core (pytest-xdist; a worker takes the next test when it is free), then
+	# the tests that go by the wall clock (team threads and processes) on an unloaded machine
+	MPLBACKEND=Agg $(PY) -m pytest -n auto --dist worksteal -m 'not serial'
+	MPLBACKEND=Agg $(PY) -m pytest -m serial
 
 bench: $(STAMP)
 	$(PY) -m frontview bench

@@ -18,6 +18,9 @@ from frontview.team import (
 )
 from frontview.team.robot import SimulatedBody
 
+# threads and timeouts on the wall clock: run alone, after the parallel tests (make test)
+pytestmark = pytest.mark.serial
+
 #: 30% of the leader's messages to the robots lost, seeded
 LOSSY = FaultPlan(links=(LinkFault(drop=0.3, src="leader", dst="robot/*"),), seed=2)
 

@@ -18,6 +18,9 @@ pytest.importorskip("zenoh")
 from frontview.cli import main
 from frontview.team import FaultPlan, Kill, LinkFault, TeamOptions, run_team
 
+# threads and timeouts on the wall clock: run alone, after the parallel tests (make test)
+pytestmark = pytest.mark.serial
+
 OPTIONS = TeamOptions(step_timeout=1.0)
 LOSS = FaultPlan(links=(LinkFault(drop=0.2),), seed=1)
 
