@@ -28,7 +28,8 @@ lint: $(STAMP)
 
 test: lint
 	# one worker per core (pytest-xdist; a worker takes the next test when it is free), then
-	# the tests that go by the wall clock (team threads and processes) on an unloaded machine
+	# the tests that go by the wall clock (team threads and processes, browser playback, the
+	# live stream) on an unloaded machine
 	MPLBACKEND=Agg $(PY) -m pytest -n auto --dist worksteal -m 'not serial'
 	MPLBACKEND=Agg $(PY) -m pytest -m serial
 

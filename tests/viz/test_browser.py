@@ -12,6 +12,9 @@ from frontview.viz import write_replay
 
 playwright = pytest.importorskip("playwright.sync_api")
 
+# playback and streaming on the wall clock: run alone, after the parallel tests (make test)
+pytestmark = pytest.mark.serial
+
 
 @pytest.fixture(scope="module")
 def browser(chromium):

@@ -12,6 +12,9 @@ import pytest
 
 pytest.importorskip("foxglove")
 websockets = pytest.importorskip("websockets")
+
+# playback and streaming on the wall clock: run alone, after the parallel tests (make test)
+pytestmark = pytest.mark.serial
 from foxglove_schemas_protobuf.SceneUpdate_pb2 import SceneUpdate  # noqa: E402
 
 from frontview.viz import VizError  # noqa: E402
