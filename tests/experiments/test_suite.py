@@ -51,6 +51,8 @@ def test_compare_suite_writes_the_report(tmp_path, capsys):
     assert "## open-few-slow" in text and "Paired differences" in text and "Pareto" in text
     assert "pareto_cameras" in (out / "suite.csv").read_text().splitlines()[0]
     assert "closest to a target (m)" in text
+    # v1 has no personal space: nothing to count
+    assert "breach_robots_mean" in (out / "suite.csv").read_text().splitlines()[0]
 
 
 def test_the_suite_report_gives_the_least_distance_over_the_seeds(tmp_path):
@@ -64,8 +66,10 @@ def test_the_suite_report_gives_the_least_distance_over_the_seeds(tmp_path):
     assert [r["policy"] for r in rows] == ["paper", "nearest"]
     for row in rows:  # the clearance held on both seeds, and the cell is their least
         assert 0.5 <= float(row["min_target_distance"]) < 1.0
+        assert float(row["breach_robots_mean"]) == 0.0  # no robot came inside it
     text = (out / "suite.md").read_text()
     assert f"| {float(rows[0]['min_target_distance']):.3f} |" in text
+    assert "robots inside the clearance" in text
 
 
 def test_compare_needs_a_scenario_or_a_suite(capsys):

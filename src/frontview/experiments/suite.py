@@ -22,7 +22,9 @@ held in every run.
 scenario per seed for all policies, so differences are paired) and
 :class:`SuiteReport` tabulates them: per member the mean evaluation,
 efficiency, handoffs per target per minute, cameras used, total energy,
-team lifetime and first depletion as ``mean [95% interval]``, the least
+team lifetime, first depletion and the robots that came inside the
+clearance (:func:`~frontview.metrics.clearance_breaches`; ``-`` without
+personal space) as ``mean [95% interval]``, the least
 robot-target distance over all seeds (:data:`CLOSEST`), paired
 differences against the first policy, and a Pareto view (policies that no
 other policy beats on mean evaluation and on cameras used, or on mean
@@ -113,6 +115,7 @@ SUITE_METRICS = (
     ("energy_total", "energy (J)", 0),
     ("lifetime", "lifetime (s)", 1),
     ("first_depletion", "first depletion (s)", 1),
+    ("breach_robots", "robots inside the clearance", 1),
 )
 """The columns of the suite report: metric, title, digits."""
 

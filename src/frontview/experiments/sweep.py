@@ -73,12 +73,14 @@ METRIC_COLUMNS = (
     "mean_evaluation", "coverage", "cameras_used_mean", "energy_max_share", "lifetime",
     "lifetime_censored", "first_depletion", "depleted", "handoffs", "acquisitions", "losses",
     "energy_total", "distance_total", "bound", "efficiency", "handoffs_per_target_minute",
-    "camera_changes_per_target_minute", "min_target_distance",
+    "camera_changes_per_target_minute", "min_target_distance", "breach_robots",
+    "breach_seconds",
 )
 """Per-run metric columns (see :mod:`frontview.metrics`); ``energy_total`` and
 ``distance_total`` sum the per-robot values; ``first_depletion`` is None (an
 empty cell) when no battery ran out, ``min_target_distance`` when no live robot
-and present target ever share a sample."""
+and present target ever share a sample, ``breach_robots`` and ``breach_seconds``
+without personal space."""
 
 SPEC_KEYS = ("name", "scenario", "generator", "seeds", "grid", "metrics", "lifetime")
 

@@ -97,6 +97,12 @@ is present at every sample and nothing changes.
     centre over the recorded samples, true positions (None when no robot and
     target were ever there together). With ``s > 0`` the simulator keeps it
     at or above ``s`` under the assumptions of :mod:`frontview.sim.keep_clear`.
+``breach_robots``, ``breach_seconds``
+    With ``s > 0``: how many robots came closer than ``s`` to a present
+    target, and the robot-seconds they spent there
+    (:func:`clearance_breaches`); None with personal space off. Where the
+    guarantee's assumptions fail (a crowd closing round a robot) these say how
+    far the run broke it, where ``min_target_distance`` says only how deep.
 ``threshold``, ``duration``, ``n_robots``, ``n_targets``
     Echoed for reference.
 
@@ -134,8 +140,10 @@ from .tracking import tracking_scores
 __all__ = [
     "LIFETIME_LEVEL",
     "LIFETIME_WINDOW",
+    "ClearanceBreaches",
     "Lifetime",
     "Metrics",
+    "clearance_breaches",
     "compute_metrics",
     "first_good_view",
     "min_target_distance",
@@ -198,6 +206,8 @@ class Metrics:
     faults: tuple[dict[str, Any], ...] | None = None
     personal_space: float = 0.0
     min_target_distance: float | None = None
+    breach_robots: int | None = None
+    breach_seconds: float | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """A JSON-ready dict (tuples become lists)."""
@@ -455,6 +465,7 @@ def compute_metrics(
         faults=_faults(trace, thr),
         personal_space=float(trace.meta.get("personal_space", 0.0) or 0.0),
         min_target_distance=min_target_distance(trace),
+        **_breaches(trace),
     )
 
 
@@ -473,14 +484,104 @@ def min_target_distance(trace: Trace) -> float | None:
     ...     3, 0, 1, 2)).min())
     True
     """
+    gap = _nearest_target(trace)
+    if gap is None or not np.isfinite(gap).any():
+        return None
+    return float(gap.min())
+
+
+@dataclass(frozen=True)
+class ClearanceBreaches:
+    """Result of :func:`clearance_breaches`: how far a run broke its personal space.
+
+    Attributes
+    ----------
+    robots : int
+        Robots that were ever closer than the clearance to a present target.
+    onsets : int
+        Times a robot came inside the clearance (each entry counts once, however
+        long it stays).
+    seconds : float
+        Robot-seconds spent inside it (each sample weighs the time to the next).
+    """
+
+    robots: int
+    onsets: int
+    seconds: float
+
+
+def clearance_breaches(trace: Trace, space: float | None = None) -> ClearanceBreaches | None:
+    """Where live robots came closer than ``space`` to a present target (true positions).
+
+    Parameters
+    ----------
+    trace : Trace
+    space : float, optional
+        The clearance, m (> 0); default the run's personal space (its meta).
+
+    Returns
+    -------
+    ClearanceBreaches or None
+        None when the clearance is 0 (personal space off).
+
+    Examples
+    --------
+    A robot standing 2 m in front of a target breaks a 2.5 m clearance for the one
+    sample interval of the trace (0.1 s), and keeps a 2 m one:
+
+    >>> from frontview.sim.trace import _example_trace
+    >>> clearance_breaches(_example_trace(), 2.5)
+    ClearanceBreaches(robots=1, onsets=1, seconds=0.1)
+    >>> clearance_breaches(_example_trace(), 2.0)
+    ClearanceBreaches(robots=0, onsets=0, seconds=0.0)
+    >>> clearance_breaches(_example_trace()) is None  # no personal space in its meta
+    True
+    """
+    if space is None:
+        space = float(trace.meta.get("personal_space", 0.0) or 0.0)
+    space = float(space)
+    if not math.isfinite(space) or space < 0.0:
+        raise ParameterError(f"clearance_breaches space must be a finite number >= 0, got "
+                             f"{space!r}")
+    if space == 0.0:
+        return None
+    gap = _nearest_target(trace)
+    if gap is None:
+        return ClearanceBreaches(0, 0, 0.0)
+    inside = gap < space
+    weight = np.diff(trace.t, append=trace.t[-1])
+    entered = inside & ~np.vstack([np.zeros((1, inside.shape[1]), dtype=bool), inside[:-1]])
+    return ClearanceBreaches(int(inside.any(axis=0).sum()), int(entered.sum()),
+                             round(float((inside * weight[:, None]).sum()), 9))
+
+
+_CHUNK = 2_000_000  # robot-target pairs per block of samples in _nearest_target
+
+
+def _nearest_target(trace: Trace) -> FloatArray | None:
+    """Each live robot's distance ``(T, M)`` to the nearest present target (inf where
+    there is none); None for an empty trace. In blocks of samples, to bound memory."""
     if not len(trace):
         return None
-    rob, tgt = trace.robots[:, :, None, :2], trace.targets[:, None, :, :2]
-    both = trace.available[:, :, None] & trace.present[:, None, :]
-    if not both.any():
-        return None
-    gap = np.hypot(rob[..., 0] - tgt[..., 0], rob[..., 1] - tgt[..., 1])
-    return float(gap[both].min())
+    n, m = trace.available.shape
+    out = np.full((n, m), np.inf)
+    if not trace.n_targets:
+        return out
+    step = max(1, _CHUNK // max(m * trace.n_targets, 1))
+    for a in range(0, n, step):
+        b = min(a + step, n)
+        rob, tgt = trace.robots[a:b, :, None, :2], trace.targets[a:b, None, :, :2]
+        gap = np.hypot(rob[..., 0] - tgt[..., 0], rob[..., 1] - tgt[..., 1])
+        both = trace.available[a:b, :, None] & trace.present[a:b, None, :]
+        out[a:b] = np.where(both, gap, np.inf).min(axis=2)
+    return out
+
+
+def _breaches(trace: Trace) -> dict[str, Any]:
+    found = clearance_breaches(trace)
+    if found is None:
+        return {"breach_robots": None, "breach_seconds": None}
+    return {"breach_robots": found.robots, "breach_seconds": found.seconds}
 
 
 def _faults(trace: Trace, threshold: float) -> tuple[dict[str, Any], ...] | None:
