@@ -14,7 +14,7 @@ from frontview.errors import ParameterError, ParameterTypeError, ScenarioError
 from frontview.evaluation import ViewSpec
 from frontview.experiments.generator import GeneratorConfig, generate_scenario
 from frontview.experiments.suite import SUITES
-from frontview.metrics.scores import compute_metrics, min_target_distance
+from frontview.metrics.scores import clearance_breaches, compute_metrics, min_target_distance
 from frontview.scenario import load_scenario, parse_scenario, simulate
 from frontview.sim import Simulation
 from frontview.targets import ConstantVelocity
@@ -53,7 +53,9 @@ def test_a_robot_whose_goal_is_on_a_standing_target_stops_outside_its_disc(body)
     trace = _sim(0.5, bodies=body).run(seed=0)
     gap = np.hypot(*(trace.robots[:, 0, :2] - [0.0, 1.0]).T)
     assert gap.min() >= 0.5
-    assert gap[-1] < 0.6  # it got there: next to the person, not far off
+    # it got there: next to the person, not far off (the goal keeps the safety field's
+    # GOAL_MARGIN, sim.foresight: 0.06 m, less its discount over 12 s)
+    assert gap[-1] < 0.65
     assert np.all(np.hypot(*(trace.goals[1:, 0] - [0.0, 1.0]).T) >= 0.5)
     assert trace.meta["personal_space"] == 0.5
     m = compute_metrics(trace)
@@ -92,6 +94,55 @@ def test_bad_personal_space_is_an_error():
         _sim(-0.1)
     with pytest.raises(ParameterTypeError, match="personal_space must be a number"):
         _sim("0.5")
+
+
+class _Idle:
+    """A stand-in policy that gives no robot a goal."""
+
+    def plan(self, robots, targets, **kw):
+        return _Released(len(robots), len(targets))
+
+
+class _Released:
+    def __init__(self, m, k):
+        self.m, self.k = m, k
+
+    def robot_goals(self):
+        return np.full((self.m, 2), np.nan)
+
+    def observer(self):
+        return np.full(self.k, -1)
+
+
+def _ring(foresight, **kw):
+    """An idle unicycle in the middle of six people on a 2 m ring walking inwards at
+    0.04 m/s: the gaps between them shut at 25 s, the middle at 37.5 s."""
+    angle = np.arange(6) * math.pi / 3
+    people = [ConstantVelocity(start=(2.0 * math.cos(a), 2.0 * math.sin(a)),
+                               velocity=(-0.04 * math.cos(a), -0.04 * math.sin(a)),
+                               facing=a + math.pi) for a in angle]
+    return Simulation(spec=ViewSpec(1.0, 0.2), policy=_Idle(), controller=TrackingController(),
+                      robots=[[0.0, 0.0, 0.3]], targets=people,
+                      config=SimConfig(duration=40.0, dt=0.05, plan_dt=0.5),
+                      personal_space=0.5, foresight=foresight, **kw)
+
+
+@pytest.mark.parametrize("bodies", ["unicycle", "disc"])
+def test_a_robot_leaves_a_closing_ring_while_its_gaps_are_open(bodies):
+    # looking 8 s ahead (give_way) the robot stays until the gaps have shut; the safety
+    # field (sim.foresight) sees the middle close and takes it out through a gap
+    caught = _ring(0.0, bodies=bodies).run(seed=0)
+    assert clearance_breaches(caught).robots == 1 and min_target_distance(caught) < 0.45
+    trace = _ring(12.0, bodies=bodies).run(seed=0)
+    assert min_target_distance(trace) >= 0.5
+    assert np.hypot(*trace.robots[-1, 0, :2]) > 1.0  # outside the ring
+
+
+def test_bad_foresight_is_an_error():
+    with pytest.raises(ParameterError, match="foresight must be a finite number >= 0"):
+        _ring(-1.0)
+    with pytest.raises(ParameterTypeError, match="foresight must be a number of seconds"):
+        _ring("12")
 
 
 def _crossing(seed: int, space: float) -> object:

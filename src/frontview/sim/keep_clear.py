@@ -22,7 +22,12 @@ is then filtered by :func:`frontview.world.safe_velocities` against the
 targets alone (robots are points here and still pass through each other,
 as in the open plane without personal space; the robot and target discs
 share ``s`` half and half), and the body tracks the safe velocity
-(:meth:`frontview.bodies.RobotBody.to_velocity`). Robots out of reach of
+(:meth:`frontview.bodies.RobotBody.to_velocity`). Before that, with the
+crowd's safety field (:mod:`frontview.sim.foresight`), a robot whose
+commanded step would leave it a value below :data:`LEAD_MARGIN`
+(:data:`IDLE_MARGIN` for a robot without a goal) is commanded towards the
+field's best point within its reach instead: a pocket that closes round it
+seconds later is seen while its gaps are still open. Robots out of reach of
 every target keep their command bit for bit. A unicycle cannot drive the safe
 velocity at once: as in worlds it picks among its reachable commands over a
 horizon, and leaves a closing pocket of targets while a way out is open
@@ -52,10 +57,26 @@ import numpy as np
 
 from .._validate import FloatArray
 from ..world.avoidance import safe_velocities, step_is_safe
-from .give_way import ESCAPE, arc_hull, give_way
+from .foresight import SafetyField
+from .give_way import ESCAPE, HORIZON, arc_hull, give_way
 from .team import Team
 
-__all__ = ["Movers", "open_plane_step"]
+__all__ = ["GOAL_MARGIN", "GOAL_REACH", "IDLE_MARGIN", "LEAD_MARGIN", "Movers",
+           "open_plane_step"]
+
+LEAD_MARGIN = 0.08
+"""Metres: a robot whose next step leaves it a safety-field value below this
+(:mod:`frontview.sim.foresight`) drives to the field's way out instead. Small: a robot
+filming a target stands ``d_opt - s`` from it (0.1 m in the suite)."""
+IDLE_MARGIN = 0.3
+"""Metres: :data:`LEAD_MARGIN` for robots without a goal. They have no task to keep, so
+they leave early, while the way out is wide (the forecast errs more the further ahead)."""
+GOAL_MARGIN = 0.06
+"""Metres: a planned goal whose safety-field value is below this moves to the nearest
+point within :data:`GOAL_REACH` that has it (a goal in a closing pocket would draw its
+robot in, and the field would have to fight the task to keep it out)."""
+GOAL_REACH = 0.5
+"""Metres a goal may move for :data:`GOAL_MARGIN`."""
 
 _TWO_PI = 2.0 * math.pi
 _TAU = 1.0
@@ -84,7 +105,8 @@ class Movers:
 def open_plane_step(
     team: Team, state: FloatArray, view: FloatArray, command: FloatArray, alive: np.ndarray,
     dt: float, max_speed: FloatArray, space: float, movers: Movers,
-    memory: np.ndarray | None = None,
+    memory: np.ndarray | None = None, field: SafetyField | None = None, t: float = 0.0,
+    idle: np.ndarray | None = None,
 ) -> tuple[FloatArray, FloatArray, FloatArray, int]:
     """One open-plane step that keeps every robot ``space`` from every target.
 
@@ -110,6 +132,16 @@ def open_plane_step(
         The candidates the unicycles took on the last step
         (:attr:`frontview.sim.give_way.GiveWay.choice`, -1: none), updated in
         place: the simulator keeps one per run, so a robot keeps to its way out.
+    field : SafetyField, optional
+        The crowd's safety field (:func:`frontview.sim.foresight.safety_field`):
+        a robot whose commanded step would leave it a value below
+        :data:`LEAD_MARGIN` drives to the field's way out instead (the avoidance
+        below still filters it; the unicycle's long look of
+        :func:`~frontview.sim.give_way.give_way` leaves it to the field).
+    t : float, optional
+        The time now, s (the field's clock).
+    idle : ndarray of bool, shape (M,), optional
+        Robots without a goal: the field leads them from :data:`IDLE_MARGIN` on.
 
     Returns
     -------
@@ -127,6 +159,12 @@ def open_plane_step(
     if not len(q):
         out, moved, turned = team.step(state, command, dt, ~alive)
         return out, moved, turned, 0
+    lead = np.zeros(len(p), dtype=bool)
+    if field is not None:
+        level = np.where(np.zeros(len(p), dtype=bool) if idle is None else idle, IDLE_MARGIN,
+                         LEAD_MARGIN)
+        command, lead = _follow_field(team, view, command, alive, dt, max_speed, field, t,
+                                      level)
     gap = np.hypot(p[:, None, 0] - q[None, :, 0], p[:, None, 1] - q[None, :, 1])
     closing = max_speed[:, None] + np.hypot(u[:, 0], u[:, 1])[None, :]
     near = alive & (gap < r + rk[None, :] + closing * max(_TAU, dt)).any(axis=1)
@@ -155,14 +193,17 @@ def open_plane_step(
     # a unicycle cannot drive the safe velocity at once: it picks among its reachable
     # commands over a horizon, as in worlds (give_way; robots pass through each other here)
     halt, handled, stops = ~alive, np.zeros(len(p), dtype=bool), 0
-    if uni.any():
-        way = give_way(view, command, safe_v, np.flatnonzero(uni), team.limits, None, r, p,
-                       max_speed, (q, u, rk), dt, mates=False, previous=previous,
-                       watchers=movers.watcher)
-        command, handled, halt = way.command, way.handled, halt | way.stop
-        stops = int(way.stop.sum())
+    for rows_uni, long in ((uni & ~lead, {}), (uni & lead, {"escape": HORIZON, "after": 0.0})):
+        if not rows_uni.any():
+            continue
+        # robots the field leads look only as far as a collision (the field looked on)
+        way = give_way(view, command, safe_v, np.flatnonzero(rows_uni), team.limits, None, r,
+                       p, max_speed, (q, u, rk), dt, mates=False, previous=previous,
+                       watchers=movers.watcher, **long)
+        command, handled, halt = way.command, handled | way.handled, halt | way.stop
+        stops += int(way.stop.sum())
         if memory is not None:
-            memory[:] = way.choice
+            memory[rows_uni] = way.choice[rows_uni]
     out, moved, turned = team.step(state, command, dt, halt)
     check = near & ~team.exact_velocity & ~handled
     if not check.any():
@@ -189,6 +230,41 @@ def open_plane_step(
     out[stop, 3:] = 0.0
     return (out, np.where(stop, 0.0, moved), np.where(stop, 0.0, turned),
             stops + int(stop.sum()))
+
+
+def _follow_field(team: Team, view: FloatArray, command: FloatArray, alive: np.ndarray,
+                  dt: float, max_speed: FloatArray, field: SafetyField, t: float,
+                  level: FloatArray) -> tuple[FloatArray, np.ndarray]:
+    """Commands of the robots whose step would leave them a field value below ``level``
+    replaced by the way to the field's best cell within reach, where that does better;
+    and which robots it leads."""
+    stepped, _, _ = team.step(view, command, dt, ~alive)
+    value = field.at(stepped[:, :2], t + dt)
+    lead = alive & (value < level)
+    if not lead.any():
+        return command, lead
+    rows = np.flatnonzero(lead)
+    p = view[rows, :2]
+    # ahead of the robot as far as it reaches: it keeps to the way out it took
+    reach = field.speed * (field.arrival(t) - t)
+    heading = view[rows, 2]
+    way, best = field.escape(p, t, prefer=p + reach * np.column_stack(
+        [np.cos(heading), np.sin(heading)]))
+    rows, p, way = rows[best > value[rows]], p[best > value[rows]], way[best > value[rows]]
+    lead[:] = False
+    if not len(rows):
+        return command, lead
+    lead[rows] = True
+    # reach the way point by the field's next layer, no faster than the robot can drive
+    ahead = max(field.arrival(t) - t, dt)
+    vel = (way - p) / ahead
+    speed = np.hypot(vel[:, 0], vel[:, 1])
+    vel *= np.minimum(1.0, max_speed[rows] / np.maximum(speed, 1e-12))[:, None]
+    planar = np.zeros((len(view), 2))
+    planar[rows] = vel
+    out = command.copy()
+    out[rows] = team.to_velocity(view, planar, dt)[rows]
+    return out, lead
 
 
 def _margin(points: FloatArray, centres: FloatArray, space: float) -> FloatArray:

@@ -68,8 +68,9 @@ from ..targets.visitors import Traffic
 from ..world.navigation import NavigationParams
 from ..world.region import Region
 from .faults import FaultMasks, FaultSchedule
+from .foresight import CELL, HORIZON, LAYER, SafetyField, safety_field
 from .goal_motion import goal_velocities
-from .keep_clear import Movers, open_plane_step
+from .keep_clear import GOAL_MARGIN, GOAL_REACH, Movers, open_plane_step
 from .paths import sample_target_paths
 from .perception_hooks import (
     Localizer,
@@ -182,6 +183,11 @@ class Simulation:
         avoidance (:mod:`frontview.sim.keep_clear`, which states what the
         guarantee assumes). Goals that outside code overrides are not moved;
         the motion still keeps clear.
+    foresight : float, optional
+        With personal space in the open plane: seconds over which the team
+        forecasts the believed targets and keeps robots out of pockets that
+        close (:mod:`frontview.sim.foresight`; default
+        :data:`~frontview.sim.foresight.HORIZON`, 0: off).
 
     Examples
     --------
@@ -241,6 +247,7 @@ class Simulation:
         faults: FaultPlan | None = None,
         meta: dict[str, Any] | None = None,
         personal_space: float = 0.0,
+        foresight: float = HORIZON,
     ) -> None:
         for name, value, kind in (("spec", spec, ViewSpec), ("controller", controller, Controller),
                                   ("config", config, SimConfig)):
@@ -318,6 +325,11 @@ class Simulation:
             raise ParameterError(f"personal_space must be a finite number >= 0 (m), "
                                  f"got {personal_space!r}")
         self.personal_space = float(personal_space)
+        if not isinstance(foresight, (int, float)) or isinstance(foresight, bool):
+            raise ParameterTypeError(f"foresight must be a number of seconds, got {foresight!r}")
+        if not (math.isfinite(foresight) and foresight >= 0.0):
+            raise ParameterError(f"foresight must be a finite number >= 0 (s), got {foresight!r}")
+        self.foresight = float(foresight)
         # what placement and avoidance keep: the bodies' tracking lag eats the margin, not s
         self._keep = self.personal_space * (1.0 + MARGIN)
         turn = np.broadcast_to(np.asarray(self.limits.max_turn_rate, dtype=np.float64), (m,))
@@ -397,6 +409,7 @@ class Simulation:
         self._belief: tuple[float, FloatArray, FloatArray] | None = None
         self._clear_stops = 0
         self._give_way = np.full(self.n_robots, -1)  # give_way's last candidates
+        self._field: SafetyField | None = None  # the crowd's safety field, a layer old at most
         self._started = True
         return self.state
 
@@ -703,9 +716,13 @@ class Simulation:
         if self.personal_space == 0.0 or not len(believed):
             return goals
         clearance = 0.0 if self._driver is None else self._driver.clearance
-        return clear_goals(goals, believed, observer, self.spec, self._keep,
-                           world=self.world, clearance=clearance, velocities=velocities,
-                           lookahead=LOOKAHEAD)
+        goals = clear_goals(goals, believed, observer, self.spec, self._keep,
+                            world=self.world, clearance=clearance, velocities=velocities,
+                            lookahead=LOOKAHEAD)
+        if self._field is not None:  # a goal where the crowd is closing moves out of it
+            goals = self._field.nearest(goals, float(self._times[self._i]), GOAL_MARGIN,
+                                        GOAL_REACH)
+        return goals
 
     def _movers(self) -> Movers:
         """The present targets as the team believes them now, for the avoidance.
@@ -741,6 +758,21 @@ class Simulation:
             watcher = self._observer[known]
         # a walking target's disc grows by what it walks while a unicycle turns round
         return Movers(pos, vel, base + self._react * np.hypot(vel[:, 0], vel[:, 1]), watcher)
+
+    def _crowd_field(self, movers: Movers, vmax: FloatArray, alive: np.ndarray,
+                     t: float) -> SafetyField | None:
+        """The safety field of the believed targets, recomputed every layer (None: off)."""
+        if self.foresight == 0.0 or not alive.any():
+            return None
+        field = self._field
+        if field is None or t - field.t0 >= field.layer - 1e-9:
+            # a unicycle turns and ramps: the field assumes a share of the top speed
+            speed = _FIELD_SPEED * float(vmax[alive].min())
+            layer = max(LAYER, CELL / speed)
+            field = safety_field(movers.positions, movers.velocities, self._keep, speed, t,
+                                 horizon=max(self.foresight, layer), layer=layer)
+            self._field = field
+        return field
 
     def _tick(self) -> None:
         """One integration step: sense (and plan), pan, record, move."""
@@ -807,9 +839,12 @@ class Simulation:
             if space > 0.0:  # the targets are moving obstacles (keep_clear)
                 vmax = np.broadcast_to(np.asarray(self.limits.max_speed, dtype=np.float64),
                                        (self.n_robots,))
+                movers = self._movers()
+                t = float(self._times[self._i])
                 new, moved, turned, stops = open_plane_step(
-                    self.team, state, view, command, alive, dt, vmax, self._keep, self._movers(),
-                    memory=self._give_way)
+                    self.team, state, view, command, alive, dt, vmax, self._keep, movers,
+                    memory=self._give_way, field=self._crowd_field(movers, vmax, alive, t), t=t,
+                    idle=np.isnan(goals[:, 0]))
                 self._clear_stops += stops
             else:
                 new, moved, turned = self.team.step(state, command, dt, ~alive)
@@ -924,4 +959,6 @@ def _check_world(world: Any, navigation: Any, traffic: Any, idle: Any) -> None:
         traffic.check(world)
 
 
+_FIELD_SPEED = 0.8
+"""Share of the slowest live robot's top speed the safety field assumes."""
 _ = math  # angles are wrapped by the bodies and the pan law
