@@ -105,12 +105,15 @@ def test_the_value_is_between_standing_and_the_margin_now(walkers, speed):
                           cap=0.6, after=0.0, discount=0.0)
     assert faster.value.shape == f.value.shape
     assert np.all(faster.value >= f.value - 1e-12)  # a faster robot does no worse
-    # the discount lowers a value by at most its cost over the layers still ahead
+    # the discount leaves the value alone, and lowers the order by at most its cost over
+    # the layers still ahead
     cheap = safety_field(w[:, :2], w[:, 2:], 0.4, speed, horizon=3.0, layer=0.4, cap=0.6,
                          after=0.0, discount=0.01)
     ahead = (len(times) - 1 - np.arange(len(times)))[:, None, None] * 0.01 * 0.4
-    assert np.all(cheap.value <= f.value + 1e-12)
-    assert np.all(cheap.value >= f.value - ahead - 1e-12)
+    np.testing.assert_array_equal(cheap.value, f.value)
+    np.testing.assert_array_equal(f.order, f.value)
+    assert np.all(cheap.order <= f.value + 1e-12)
+    assert np.all(cheap.order >= f.value - ahead - 1e-12)
 
 
 
@@ -123,8 +126,10 @@ def test_escape_stays_within_reach_and_does_at_least_as_well_as_standing():
         way, value = f.escape(pts, t)
         reach = f.speed * (f.arrival(t) - t)
         assert np.all(np.hypot(*(way - pts).T) <= reach + f.cell * math.sqrt(0.5) + 1e-9)
-        assert np.all(value >= f.at(pts, f.arrival(t)) - 1e-12)  # the point's own cell is in
-        np.testing.assert_allclose(f.at(way, f.arrival(t)), value)
+        # ranked on the discounted order; the point's own cell is among the candidates
+        assert np.all(value >= f.at(pts, f.arrival(t), ranked=True) - 1e-12)
+        np.testing.assert_allclose(f.at(way, f.arrival(t), ranked=True), value)
+        assert np.all(f.order <= f.value + 1e-12)
 
 
 def test_no_targets_give_the_cap_everywhere():

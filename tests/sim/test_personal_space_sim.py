@@ -53,9 +53,7 @@ def test_a_robot_whose_goal_is_on_a_standing_target_stops_outside_its_disc(body)
     trace = _sim(0.5, bodies=body).run(seed=0)
     gap = np.hypot(*(trace.robots[:, 0, :2] - [0.0, 1.0]).T)
     assert gap.min() >= 0.5
-    # it got there: next to the person, not far off (the goal keeps the safety field's
-    # GOAL_MARGIN, sim.foresight: 0.06 m, less its discount over 12 s)
-    assert gap[-1] < 0.65
+    assert gap[-1] < 0.6  # it got there: next to the person, not far off
     assert np.all(np.hypot(*(trace.goals[1:, 0] - [0.0, 1.0]).T) >= 0.5)
     assert trace.meta["personal_space"] == 0.5
     m = compute_metrics(trace)

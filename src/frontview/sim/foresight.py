@@ -21,8 +21,9 @@ crowd). Margins are capped at ``cap``: beyond it nothing matters. A robot
 whose next step would leave it with a value below its margin drives instead
 to the best cell within its reach (:meth:`SafetyField.escape`).
 
-Each layer ahead costs a little (``discount``): of two paths through the same
-gap, the one through it sooner is the better. The last layer stands ``after``
+Ways out are ranked on a second value where each layer ahead costs a little
+(``discount``): of two paths through the same gap, the one through it sooner
+is the better. The last layer stands ``after``
 seconds more while the targets walk on: a pocket that closes just beyond the
 horizon is no refuge. This is a forecast, not the truth: walkers turn, and
 the value can promise a way out that closes; the simulator leaves margins
@@ -80,6 +81,10 @@ class SafetyField:
         ``value[l, j, i]``: the margin, m, a robot at cell ``(i, j)`` at
         ``t0 + l * layer`` can keep to the horizon. Outside the grid: ``cap``.
     cap : float
+    order : ndarray, shape (L + 1, ny, nx)
+        The same with each layer ahead costing ``discount * layer``: what
+        :meth:`escape` ranks ways out by (of two paths through the same gap, the one
+        through it sooner is the better), never what thresholds are read on.
     """
 
     t0: float
@@ -89,6 +94,7 @@ class SafetyField:
     speed: float
     value: FloatArray
     cap: float
+    order: FloatArray
 
     def _index(self, t: float) -> int:
         return int(min(max(math.ceil((t - self.t0) / self.layer - 1e-9), 0),
@@ -100,11 +106,12 @@ class SafetyField:
         inside = (ij[:, 0] >= 0) & (ij[:, 0] < nx) & (ij[:, 1] >= 0) & (ij[:, 1] < ny)
         return np.clip(ij[:, 0], 0, nx - 1), np.clip(ij[:, 1], 0, ny - 1), inside
 
-    def at(self, points: FloatArray, t: float) -> FloatArray:
+    def at(self, points: FloatArray, t: float, *, ranked: bool = False) -> FloatArray:
         """The value ``(n,)`` at ``points`` ``(n, 2)`` at time ``t`` (the first layer at
-        or after it; the nearest cell)."""
+        or after it; the nearest cell); ``ranked``: :attr:`order`'s instead."""
         i, j, inside = self._cells(points)
-        return np.where(inside, self.value[self._index(t), j, i], self.cap)
+        grid = self.order if ranked else self.value
+        return np.where(inside, grid[self._index(t), j, i], self.cap)
 
     def arrival(self, t: float) -> float:
         """When, from ``t``, the way out of :meth:`escape` is to be reached: the layer a
@@ -142,9 +149,9 @@ class SafetyField:
 
     def escape(self, points: FloatArray, t: float, prefer: FloatArray | None = None,
                ) -> tuple[FloatArray, FloatArray]:
-        """The best cell within reach of each point by :meth:`arrival`, and its value:
-        ``(waypoints (n, 2), values (n,))`` (a point off the grid is its own waypoint, at
-        ``cap``).
+        """The best cell within reach of each point by :meth:`arrival`, by :attr:`order`,
+        and its :attr:`order`: ``(waypoints (n, 2), ranks (n,))`` (a point off the grid is
+        its own waypoint, at ``cap``).
 
         Many cells share the best value (every path through the same gap does): among
         those within :data:`TIE` of it, the one nearest ``prefer`` ``(n, 2)`` (default:
@@ -162,7 +169,7 @@ class SafetyField:
         ny, nx = self.value.shape[1:]
         ci, cj = i[:, None] + dx[None], j[:, None] + dy[None]
         on = (ci >= 0) & (ci < nx) & (cj >= 0) & (cj < ny)
-        v = np.where(on, self.value[l, np.clip(cj, 0, ny - 1), np.clip(ci, 0, nx - 1)],
+        v = np.where(on, self.order[l, np.clip(cj, 0, ny - 1), np.clip(ci, 0, nx - 1)],
                      self.cap)
         cells = self.origin + self.cell * np.stack([ci, cj], axis=-1)  # (n, D, 2)
         target = points if prefer is None else np.asarray(prefer, dtype=float)
@@ -197,11 +204,13 @@ def safety_field(
         :data:`AFTER` (>= 0): the last layer's margin is the least over this many
         seconds more of standing there, the targets walking on.
     discount : float, optional
-        :data:`DISCOUNT` (>= 0, m/s): each layer's look ahead costs ``discount * layer``,
-        ``V_l = min(c_l, max V_{l+1} - discount * layer)``. Without it every path
-        through the same gap has the same value, and a robot that may leave now or
-        later waits; with it, of two such paths the one through the gap sooner is the
-        better (the gap narrows, and the forecast of it errs less).
+        :data:`DISCOUNT` (>= 0, m/s), for :attr:`SafetyField.order`: there each
+        layer's look ahead costs ``discount * layer``, ``V_l = min(c_l, max V_{l+1} -
+        discount * layer)``. Without it every path through the same gap has the same
+        value, and a robot that may leave now or later waits; with it, of two such
+        paths the one through the gap sooner is the better (the gap narrows, and the
+        forecast of it errs less). :attr:`SafetyField.value` has none: a margin held
+        steady reads as itself.
 
     Returns
     -------
@@ -215,11 +224,12 @@ def safety_field(
     sideways path does by hand (nearest at ``t = 7.2 s``: ``hypot(2 - 0.2 t,
     0.125 t) - 1 = 0.06``); 1.2 m to the side it has the cap.
 
-    >>> f = safety_field([[0.0, 0.0]], [[0.2, 0.0]], 1.0, 0.125, horizon=20.0, cap=0.5)
+    >>> f = safety_field([[0.0, 0.0]], [[0.2, 0.0]], 1.0, 0.125, horizon=20.0, cap=0.5,
+    ...                  discount=0.0)
     >>> f.at([[2.0, 0.0], [2.0, 1.2]], 0.0).round(2)
     array([0.06, 0.5 ])
     >>> waypoint, value = f.escape(np.array([[2.0, 0.0]]), 0.0)
-    >>> waypoint.round(2), value.round(2)
+    >>> abs(waypoint).round(2), value.round(2)  # either side: the same
     (array([[2.  , 0.05]]), array([0.06]))
     """
     q = np.asarray(positions, dtype=float).reshape(-1, 2)
@@ -248,7 +258,8 @@ def safety_field(
     times = np.arange(n_layers + 1) * layer
     if not len(q):
         value = np.full((n_layers + 1, 1, 1), cap)
-        return SafetyField(float(t0), layer, np.zeros(2), cell, float(speed), value, cap)
+        return SafetyField(float(t0), layer, np.zeros(2), cell, float(speed), value, cap,
+                           value.copy())
     ahead = q[None] + u[None] * times[:, None, None]  # (L + 1, K, 2)
     beyond = ahead[-1] + u * after  # where the last layer's walk on ends
     pad = float(rho.max()) + cap + cell
@@ -271,11 +282,13 @@ def safety_field(
     kk = int(r)
     dy, dx = np.mgrid[-kk:kk + 1, -kk:kk + 1]
     foot = dx ** 2 + dy ** 2 <= r ** 2 + 1e-9
-    value = margin
+    value, order = margin, margin.copy()
     for l in range(n_layers - 1, -1, -1):
-        reach = ndimage.grey_dilation(value[l + 1], footprint=foot, mode="constant", cval=cap)
-        np.minimum(value[l], reach - discount * layer, out=value[l])
-    return SafetyField(float(t0), layer, lo.copy(), cell, float(speed), value, cap)
+        for grid, cost in ((value, 0.0), (order, discount * layer)):
+            reach = ndimage.grey_dilation(grid[l + 1], footprint=foot, mode="constant",
+                                          cval=cap)
+            np.minimum(grid[l], reach - cost, out=grid[l])
+    return SafetyField(float(t0), layer, lo.copy(), cell, float(speed), value, cap, order)
 
 
 def _walk_on(margin: FloatArray, lo: FloatArray, cell: float, start: FloatArray,

@@ -250,7 +250,9 @@ def _follow_field(team: Team, view: FloatArray, command: FloatArray, alive: np.n
     heading = view[rows, 2]
     way, best = field.escape(p, t, prefer=p + reach * np.column_stack(
         [np.cos(heading), np.sin(heading)]))
-    rows, p, way = rows[best > value[rows]], p[best > value[rows]], way[best > value[rows]]
+    # only where the way out ranks above the commanded step
+    better = best > field.at(stepped[rows, :2], t + dt, ranked=True)
+    rows, p, way = rows[better], p[better], way[better]
     lead[:] = False
     if not len(rows):
         return command, lead

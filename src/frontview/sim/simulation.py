@@ -68,7 +68,7 @@ from ..targets.visitors import Traffic
 from ..world.navigation import NavigationParams
 from ..world.region import Region
 from .faults import FaultMasks, FaultSchedule
-from .foresight import CELL, HORIZON, LAYER, SafetyField, safety_field
+from .foresight import CELL, LAYER, SafetyField, safety_field
 from .goal_motion import goal_velocities
 from .keep_clear import GOAL_MARGIN, GOAL_REACH, Movers, open_plane_step
 from .paths import sample_target_paths
@@ -186,8 +186,9 @@ class Simulation:
     foresight : float, optional
         With personal space in the open plane: seconds over which the team
         forecasts the believed targets and keeps robots out of pockets that
-        close (:mod:`frontview.sim.foresight`; default
-        :data:`~frontview.sim.foresight.HORIZON`, 0: off).
+        close (:mod:`frontview.sim.foresight`; default 0, off;
+        :data:`~frontview.sim.foresight.HORIZON` is 12 s). Off by default: on
+        the v3 suite's ``open-crowded`` it did not keep the clearance either.
 
     Examples
     --------
@@ -247,7 +248,7 @@ class Simulation:
         faults: FaultPlan | None = None,
         meta: dict[str, Any] | None = None,
         personal_space: float = 0.0,
-        foresight: float = HORIZON,
+        foresight: float = 0.0,
     ) -> None:
         for name, value, kind in (("spec", spec, ViewSpec), ("controller", controller, Controller),
                                   ("config", config, SimConfig)):
