@@ -464,8 +464,7 @@ def compute_metrics(
         **_bound_and_churn(trace, float(ev.mean()) if ev.size else 0.0),
         faults=_faults(trace, thr),
         personal_space=float(trace.meta.get("personal_space", 0.0) or 0.0),
-        min_target_distance=min_target_distance(trace),
-        **_breaches(trace),
+        **_clearance(trace),
     )
 
 
@@ -484,7 +483,10 @@ def min_target_distance(trace: Trace) -> float | None:
     ...     3, 0, 1, 2)).min())
     True
     """
-    gap = _nearest_target(trace)
+    return _least(_nearest_target(trace))
+
+
+def _least(gap: FloatArray | None) -> float | None:
     if gap is None or not np.isfinite(gap).any():
         return None
     return float(gap.min())
@@ -510,7 +512,8 @@ class ClearanceBreaches:
     seconds: float
 
 
-def clearance_breaches(trace: Trace, space: float | None = None) -> ClearanceBreaches | None:
+def clearance_breaches(trace: Trace, space: float | None = None, *,
+                       gap: FloatArray | None = None) -> ClearanceBreaches | None:
     """Where live robots came closer than ``space`` to a present target (true positions).
 
     Parameters
@@ -518,6 +521,8 @@ def clearance_breaches(trace: Trace, space: float | None = None) -> ClearanceBre
     trace : Trace
     space : float, optional
         The clearance, m (> 0); default the run's personal space (its meta).
+    gap : ndarray, shape (T, M), optional
+        Each robot's distance to the nearest present target, when already computed.
 
     Returns
     -------
@@ -545,7 +550,8 @@ def clearance_breaches(trace: Trace, space: float | None = None) -> ClearanceBre
                              f"{space!r}")
     if space == 0.0:
         return None
-    gap = _nearest_target(trace)
+    if gap is None:
+        gap = _nearest_target(trace)
     if gap is None:
         return ClearanceBreaches(0, 0, 0.0)
     inside = gap < space
@@ -577,11 +583,13 @@ def _nearest_target(trace: Trace) -> FloatArray | None:
     return out
 
 
-def _breaches(trace: Trace) -> dict[str, Any]:
-    found = clearance_breaches(trace)
-    if found is None:
-        return {"breach_robots": None, "breach_seconds": None}
-    return {"breach_robots": found.robots, "breach_seconds": found.seconds}
+def _clearance(trace: Trace) -> dict[str, Any]:
+    """``min_target_distance`` and the breach counts, from one pass over the distances."""
+    gap = _nearest_target(trace)
+    found = clearance_breaches(trace, gap=gap)
+    return {"min_target_distance": _least(gap),
+            "breach_robots": None if found is None else found.robots,
+            "breach_seconds": None if found is None else found.seconds}
 
 
 def _faults(trace: Trace, threshold: float) -> tuple[dict[str, Any], ...] | None:

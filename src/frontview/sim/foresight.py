@@ -40,6 +40,7 @@ from scipy import ndimage
 
 from .._validate import FloatArray
 from ..errors import ParameterError
+from ..world._geometry import point_segment_distance
 
 __all__ = ["AFTER", "CAP", "CELL", "DISCOUNT", "HORIZON", "LAYER", "TIE", "SafetyField",
            "safety_field"]
@@ -106,6 +107,20 @@ class SafetyField:
         inside = (ij[:, 0] >= 0) & (ij[:, 0] < nx) & (ij[:, 1] >= 0) & (ij[:, 1] < ny)
         return np.clip(ij[:, 0], 0, nx - 1), np.clip(ij[:, 1], 0, ny - 1), inside
 
+    def _around(self, points: FloatArray, radius: float, grid: FloatArray,
+                ) -> tuple[FloatArray, FloatArray, np.ndarray]:
+        """The cells within ``radius`` of each point's cell, ``(n, D, 2)``, their values in
+        ``grid`` (one layer; ``cap`` off the grid), ``(n, D)``, and which points are on it."""
+        k = int(radius / self.cell)
+        dy, dx = np.mgrid[-k:k + 1, -k:k + 1]
+        disc = dx ** 2 + dy ** 2 <= (radius / self.cell) ** 2 + 1e-9
+        i, j, inside = self._cells(points)
+        ny, nx = grid.shape
+        ci, cj = i[:, None] + dx[disc][None], j[:, None] + dy[disc][None]
+        on = (ci >= 0) & (ci < nx) & (cj >= 0) & (cj < ny)
+        v = np.where(on, grid[np.clip(cj, 0, ny - 1), np.clip(ci, 0, nx - 1)], self.cap)
+        return self.origin + self.cell * np.stack([ci, cj], axis=-1), v, inside
+
     def at(self, points: FloatArray, t: float, *, ranked: bool = False) -> FloatArray:
         """The value ``(n,)`` at ``points`` ``(n, 2)`` at time ``t`` (the first layer at
         or after it; the nearest cell); ``ranked``: :attr:`order`'s instead."""
@@ -127,17 +142,7 @@ class SafetyField:
         low = known & (self.at(np.where(known[:, None], points, 0.0), t) < level)
         if not low.any():
             return points
-        k = int(radius / self.cell)
-        dy, dx = np.mgrid[-k:k + 1, -k:k + 1]
-        disc = dx ** 2 + dy ** 2 <= (radius / self.cell) ** 2 + 1e-9
-        dx, dy = dx[disc], dy[disc]
-        i, j, _ = self._cells(points[low])
-        ny, nx = self.value.shape[1:]
-        ci, cj = i[:, None] + dx[None], j[:, None] + dy[None]
-        on = (ci >= 0) & (ci < nx) & (cj >= 0) & (cj < ny)
-        v = np.where(on, self.value[self._index(t), np.clip(cj, 0, ny - 1),
-                                    np.clip(ci, 0, nx - 1)], self.cap)
-        cells = self.origin + self.cell * np.stack([ci, cj], axis=-1)
+        cells, v, _ = self._around(points[low], radius, self.value[self._index(t)])
         miss = np.hypot(*(cells - points[low][:, None]).transpose(2, 0, 1))
         pick = np.argmin(np.where(v >= level, miss, np.inf), axis=1)
         rows = np.arange(len(pick))
@@ -160,18 +165,8 @@ class SafetyField:
         """
         l = self._index(t + self.layer)
         reach = self.speed * max(self.t0 + l * self.layer - t, 0.0)
-        k = int(reach / self.cell)
-        dy, dx = np.mgrid[-k:k + 1, -k:k + 1]
-        disc = dx ** 2 + dy ** 2 <= (reach / self.cell) ** 2 + 1e-9
-        dx, dy = dx[disc], dy[disc]
         points = np.asarray(points, dtype=float)
-        i, j, inside = self._cells(points)
-        ny, nx = self.value.shape[1:]
-        ci, cj = i[:, None] + dx[None], j[:, None] + dy[None]
-        on = (ci >= 0) & (ci < nx) & (cj >= 0) & (cj < ny)
-        v = np.where(on, self.order[l, np.clip(cj, 0, ny - 1), np.clip(ci, 0, nx - 1)],
-                     self.cap)
-        cells = self.origin + self.cell * np.stack([ci, cj], axis=-1)  # (n, D, 2)
+        cells, v, inside = self._around(points, reach, self.order[l])
         target = points if prefer is None else np.asarray(prefer, dtype=float)
         miss = np.hypot(*(cells - target[:, None]).transpose(2, 0, 1))
         good = v >= v.max(axis=1, keepdims=True) - TIE
@@ -268,12 +263,14 @@ def safety_field(
     nx, ny = (np.ceil((hi - lo) / cell).astype(int) + 1)
     margin = np.full((n_layers + 1, ny, nx), cap)
     k = math.ceil(pad / cell)
+    # a slice per layer and target: patches overlap, and fancy-indexed scatters over all
+    # layers at once measured 3x slower than these views
     for l in range(n_layers + 1):
         centre = np.rint((ahead[l] - lo) / cell).astype(np.int64)
         for c, (i, j) in enumerate(centre):
             i0, i1, j0, j1 = max(i - k, 0), min(i + k + 1, nx), max(j - k, 0), min(j + k + 1, ny)
-            gx = lo[0] + (i - k + np.arange(i0 - (i - k), i1 - (i - k))) * cell
-            gy = lo[1] + (j - k + np.arange(j0 - (j - k), j1 - (j - k))) * cell
+            gx = lo[0] + np.arange(i0, i1) * cell
+            gy = lo[1] + np.arange(j0, j1) * cell
             d = np.hypot(gx[None, :] - ahead[l, c, 0], gy[:, None] - ahead[l, c, 1]) - rho[c]
             np.minimum(margin[l, j0:j1, i0:i1], d, out=margin[l, j0:j1, i0:i1])
     if after > 0.0:  # the last layer: standing on while the targets walk on
@@ -297,14 +294,11 @@ def _walk_on(margin: FloatArray, lo: FloatArray, cell: float, start: FloatArray,
     segment ``start`` to ``start + walk``, less its clearance."""
     ny, nx = margin.shape
     for c in range(len(start)):
-        a, b = start[c], start[c] + walk[c]
-        i0, j0 = np.floor((np.minimum(a, b) - pad - lo) / cell).astype(int)
-        i1, j1 = np.ceil((np.maximum(a, b) + pad - lo) / cell).astype(int) + 1
+        seg = np.array([[start[c], start[c] + walk[c]]])
+        i0, j0 = np.floor((seg[0].min(axis=0) - pad - lo) / cell).astype(int)
+        i1, j1 = np.ceil((seg[0].max(axis=0) + pad - lo) / cell).astype(int) + 1
         i0, j0, i1, j1 = max(i0, 0), max(j0, 0), min(i1, nx), min(j1, ny)
-        gx = lo[0] + np.arange(i0, i1) * cell
-        gy = lo[1] + np.arange(j0, j1) * cell
-        rx, ry = gx[None, :] - a[0], gy[:, None] - a[1]
-        ww = float(walk[c] @ walk[c])
-        tau = np.clip((rx * walk[c, 0] + ry * walk[c, 1]) / ww, 0.0, 1.0) if ww > 0 else 0.0
-        d = np.hypot(rx - tau * walk[c, 0], ry - tau * walk[c, 1]) - rho[c]
-        np.minimum(margin[j0:j1, i0:i1], d, out=margin[j0:j1, i0:i1])
+        gx, gy = np.meshgrid(lo[0] + np.arange(i0, i1) * cell, lo[1] + np.arange(j0, j1) * cell)
+        d = point_segment_distance(np.column_stack([gx.ravel(), gy.ravel()]), seg)
+        np.minimum(margin[j0:j1, i0:i1], d.reshape(gx.shape) - rho[c],
+                   out=margin[j0:j1, i0:i1])

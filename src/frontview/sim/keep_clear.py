@@ -161,8 +161,7 @@ def open_plane_step(
         return out, moved, turned, 0
     lead = np.zeros(len(p), dtype=bool)
     if field is not None:
-        level = np.where(np.zeros(len(p), dtype=bool) if idle is None else idle, IDLE_MARGIN,
-                         LEAD_MARGIN)
+        level = LEAD_MARGIN if idle is None else np.where(idle, IDLE_MARGIN, LEAD_MARGIN)
         command, lead = _follow_field(team, view, command, alive, dt, max_speed, field, t,
                                       level)
     gap = np.hypot(p[:, None, 0] - q[None, :, 0], p[:, None, 1] - q[None, :, 1])
@@ -234,7 +233,7 @@ def open_plane_step(
 
 def _follow_field(team: Team, view: FloatArray, command: FloatArray, alive: np.ndarray,
                   dt: float, max_speed: FloatArray, field: SafetyField, t: float,
-                  level: FloatArray) -> tuple[FloatArray, np.ndarray]:
+                  level: FloatArray | float) -> tuple[FloatArray, np.ndarray]:
     """Commands of the robots whose step would leave them a field value below ``level``
     replaced by the way to the field's best cell within reach, where that does better;
     and which robots it leads."""
@@ -245,21 +244,20 @@ def _follow_field(team: Team, view: FloatArray, command: FloatArray, alive: np.n
         return command, lead
     rows = np.flatnonzero(lead)
     p = view[rows, :2]
+    ahead = field.arrival(t) - t
     # ahead of the robot as far as it reaches: it keeps to the way out it took
-    reach = field.speed * (field.arrival(t) - t)
     heading = view[rows, 2]
-    way, best = field.escape(p, t, prefer=p + reach * np.column_stack(
+    way, best = field.escape(p, t, prefer=p + field.speed * ahead * np.column_stack(
         [np.cos(heading), np.sin(heading)]))
     # only where the way out ranks above the commanded step
     better = best > field.at(stepped[rows, :2], t + dt, ranked=True)
     rows, p, way = rows[better], p[better], way[better]
-    lead[:] = False
+    lead = np.zeros_like(lead)
     if not len(rows):
         return command, lead
     lead[rows] = True
     # reach the way point by the field's next layer, no faster than the robot can drive
-    ahead = max(field.arrival(t) - t, dt)
-    vel = (way - p) / ahead
+    vel = (way - p) / max(ahead, dt)
     speed = np.hypot(vel[:, 0], vel[:, 1])
     vel *= np.minimum(1.0, max_speed[rows] / np.maximum(speed, 1e-12))[:, None]
     planar = np.zeros((len(view), 2))

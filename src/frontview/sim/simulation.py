@@ -90,6 +90,9 @@ from .world_mode import WorldDriver, default_navigation
 
 __all__ = ["Overrides", "Simulation"]
 
+_FIELD_SPEED = 0.8
+"""Share of the slowest live robot's top speed the safety field assumes."""
+
 Overrides = Mapping[int, Sequence[float]] | FloatArray | None
 """Per-robot values for the next period: ``{robot: (a, b)}``, or an ``(M, 2)``
 array whose NaN rows leave a robot alone, or None."""
@@ -960,6 +963,4 @@ def _check_world(world: Any, navigation: Any, traffic: Any, idle: Any) -> None:
         traffic.check(world)
 
 
-_FIELD_SPEED = 0.8
-"""Share of the slowest live robot's top speed the safety field assumes."""
 _ = math  # angles are wrapped by the bodies and the pan law
