@@ -72,3 +72,30 @@ def test_arc_hull_of_a_straight_step_is_its_end_twice_over():
     start = np.array([[0.0, 0.0, 0.0]])
     end = np.array([[0.1, 0.0, 0.0]])
     assert np.allclose(arc_hull(start, end), [[[0.1, 0.0], [0.05, 0.0]]])
+
+
+def test_a_robot_the_field_leads_keeps_to_its_way_out_until_it_is_clear():
+    # one person standing at the origin: the field's value at a point is its distance less
+    # the clearance (capped); a filming robot 0.6 m away (value 0.1, above LEAD_MARGIN)
+    # holding still is not led, unless it is already escaping and not yet RESUME_MARGIN
+    # clear; 0.5 m beyond that it is released and keeps its command
+    from frontview.sim.foresight import safety_field
+    from frontview.sim.keep_clear import LEAD_MARGIN, RESUME_MARGIN
+
+    space, dt = 0.5, 0.05
+    field = safety_field([[0.0, 0.0]], [[0.0, 0.0]], space, 0.2, 0.0)
+    team = Team(["disc"], LIMITS)
+    movers = _movers([[0.0, 0.0]], [[0.0, 0.0]], space)
+    still = np.zeros((1, 2))
+    assert LEAD_MARGIN < 0.1 < RESUME_MARGIN < 0.6
+    for escaping, x, led in ((False, 0.6, False), (True, 0.6, True), (True, 1.1, False)):
+        state = team.initial_state(np.array([[x, 0.0, 0.0]]))
+        flag = np.array([escaping])
+        out, _, _, _ = open_plane_step(team, state, state, still, np.ones(1, bool), dt,
+                                       np.ones(1), space, movers, field=field, t=0.0,
+                                       idle=np.zeros(1, bool), escaping=flag)
+        assert bool(flag[0]) == led
+        moved = float(np.hypot(*(out[0, :2] - state[0, :2])))
+        assert (moved > 0.0) == led  # led: it drives on away from the person
+        if led:
+            assert np.hypot(*out[0, :2]) > x

@@ -27,7 +27,10 @@ crowd's safety field (:mod:`frontview.sim.foresight`), a robot whose
 commanded step would leave it a value below :data:`LEAD_MARGIN`
 (:data:`IDLE_MARGIN` for a robot without a goal) is commanded towards the
 field's best point within its reach instead: a pocket that closes round it
-seconds later is seen while its gaps are still open. Robots out of reach of
+seconds later is seen while its gaps are still open. A robot so led keeps to
+its way out until the value where it stands is :data:`EXIT_MARGIN`
+(:data:`RESUME_MARGIN` with a goal); one for which the forecast has no way
+out left is not led (every cell ties there) but left to the avoidance. Robots out of reach of
 every target keep their command bit for bit. A unicycle cannot drive the safe
 velocity at once: as in worlds it picks among its reachable commands over a
 horizon, and leaves a closing pocket of targets while a way out is open
@@ -61,8 +64,16 @@ from .foresight import SafetyField
 from .give_way import ESCAPE, HORIZON, arc_hull, give_way
 from .team import Team
 
-__all__ = ["GOAL_MARGIN", "GOAL_REACH", "IDLE_MARGIN", "LEAD_MARGIN", "Movers",
-           "open_plane_step"]
+__all__ = [
+    "EXIT_MARGIN",
+    "GOAL_MARGIN",
+    "GOAL_REACH",
+    "IDLE_MARGIN",
+    "LEAD_MARGIN",
+    "RESUME_MARGIN",
+    "Movers",
+    "open_plane_step",
+]
 
 LEAD_MARGIN = 0.08
 """Metres: a robot whose next step leaves it a safety-field value below this
@@ -77,6 +88,15 @@ point within :data:`GOAL_REACH` that has it (a goal in a closing pocket would dr
 robot in, and the field would have to fight the task to keep it out)."""
 GOAL_REACH = 0.5
 """Metres a goal may move for :data:`GOAL_MARGIN`."""
+EXIT_MARGIN = 0.2
+"""Metres: a robot without a goal that the field leads keeps to its way out until the value
+where it stands is at least this. The forecast changes from one layer to the next: a
+robot that turns back at the first recovered centimetre is led out again a second later,
+into a pocket that has closed meanwhile."""
+RESUME_MARGIN = 0.12
+"""Metres: :data:`EXIT_MARGIN` for a robot with a goal (it resumes its task sooner: a
+robot filming stands only ``d_opt - s`` from its target, and waiting for more cost
+nearly a tenth of the mean evaluation on the v3 suite's ``open-crowded``)."""
 
 _TWO_PI = 2.0 * math.pi
 _TAU = 1.0
@@ -106,7 +126,7 @@ def open_plane_step(
     team: Team, state: FloatArray, view: FloatArray, command: FloatArray, alive: np.ndarray,
     dt: float, max_speed: FloatArray, space: float, movers: Movers,
     memory: np.ndarray | None = None, field: SafetyField | None = None, t: float = 0.0,
-    idle: np.ndarray | None = None,
+    idle: np.ndarray | None = None, escaping: np.ndarray | None = None,
 ) -> tuple[FloatArray, FloatArray, FloatArray, int]:
     """One open-plane step that keeps every robot ``space`` from every target.
 
@@ -163,7 +183,7 @@ def open_plane_step(
     if field is not None:
         level = LEAD_MARGIN if idle is None else np.where(idle, IDLE_MARGIN, LEAD_MARGIN)
         command, lead = _follow_field(team, view, command, alive, dt, max_speed, field, t,
-                                      level)
+                                      level, escaping)
     gap = np.hypot(p[:, None, 0] - q[None, :, 0], p[:, None, 1] - q[None, :, 1])
     closing = max_speed[:, None] + np.hypot(u[:, 0], u[:, 1])[None, :]
     near = alive & (gap < r + rk[None, :] + closing * max(_TAU, dt)).any(axis=1)
@@ -233,13 +253,19 @@ def open_plane_step(
 
 def _follow_field(team: Team, view: FloatArray, command: FloatArray, alive: np.ndarray,
                   dt: float, max_speed: FloatArray, field: SafetyField, t: float,
-                  level: FloatArray | float) -> tuple[FloatArray, np.ndarray]:
+                  level: FloatArray | float, escaping: np.ndarray | None = None,
+                  ) -> tuple[FloatArray, np.ndarray]:
     """Commands of the robots whose step would leave them a field value below ``level``
-    replaced by the way to the field's best cell within reach, where that does better;
-    and which robots it leads."""
+    (or that are ``escaping`` and not yet :data:`EXIT_MARGIN` clear) replaced by the way to
+    the field's best cell within reach, where that does better; and which robots it leads.
+    ``escaping`` is updated in place."""
     stepped, _, _ = team.step(view, command, dt, ~alive)
     value = field.at(stepped[:, :2], t + dt)
     lead = alive & (value < level)
+    if escaping is not None:
+        clear = np.where(np.asarray(level) > LEAD_MARGIN, EXIT_MARGIN, RESUME_MARGIN)
+        escaping &= alive & (field.at(view[:, :2], t) < clear)
+        lead |= escaping
     if not lead.any():
         return command, lead
     rows = np.flatnonzero(lead)
@@ -250,12 +276,16 @@ def _follow_field(team: Team, view: FloatArray, command: FloatArray, alive: np.n
     way, best = field.escape(p, t, prefer=p + field.speed * ahead * np.column_stack(
         [np.cos(heading), np.sin(heading)]))
     # only where the way out ranks above the commanded step
-    better = best > field.at(stepped[rows, :2], t + dt, ranked=True)
+    # a robot with no way out in the forecast is left to the avoidance below: every cell
+    # ties at the same worst margin there, and the field would hold it where it stands
+    better = (best > field.at(stepped[rows, :2], t + dt, ranked=True)) & (best >= 0.0)
     rows, p, way = rows[better], p[better], way[better]
     lead = np.zeros_like(lead)
     if not len(rows):
         return command, lead
     lead[rows] = True
+    if escaping is not None:
+        escaping[rows] = True
     # reach the way point by the field's next layer, no faster than the robot can drive
     vel = (way - p) / max(ahead, dt)
     speed = np.hypot(vel[:, 0], vel[:, 1])

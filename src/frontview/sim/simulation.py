@@ -413,6 +413,7 @@ class Simulation:
         self._belief: tuple[float, FloatArray, FloatArray] | None = None
         self._clear_stops = 0
         self._give_way = np.full(self.n_robots, -1)  # give_way's last candidates
+        self._escaping = np.zeros(self.n_robots, dtype=bool)  # robots the field leads out
         self._field: SafetyField | None = None  # the crowd's safety field, a layer old at most
         self._started = True
         return self.state
@@ -848,7 +849,7 @@ class Simulation:
                 new, moved, turned, stops = open_plane_step(
                     self.team, state, view, command, alive, dt, vmax, self._keep, movers,
                     memory=self._give_way, field=self._crowd_field(movers, vmax, alive, t), t=t,
-                    idle=np.isnan(goals[:, 0]))
+                    idle=np.isnan(goals[:, 0]), escaping=self._escaping)
                 self._clear_stops += stops
             else:
                 new, moved, turned = self.team.step(state, command, dt, ~alive)
