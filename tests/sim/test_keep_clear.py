@@ -99,3 +99,28 @@ def test_a_robot_the_field_leads_keeps_to_its_way_out_until_it_is_clear():
         assert (moved > 0.0) == led  # led: it drives on away from the person
         if led:
             assert np.hypot(*out[0, :2]) > x
+
+
+def test_a_robot_the_forecast_has_no_way_out_for_is_left_to_the_avoidance():
+    # six people on a 0.7 m ring walk inwards: their gaps are shut, and the middle closes in
+    # 4 s; every cell there ties at the same worst margin, so the field does not lead the
+    # robot: its step is the one without the field
+    from frontview.sim.foresight import safety_field
+
+    space, dt = 0.5, 0.05
+    a = np.arange(6) * np.pi / 3
+    ring = 0.7 * np.column_stack([np.cos(a), np.sin(a)])
+    walk = -0.05 * np.column_stack([np.cos(a), np.sin(a)])
+    field = safety_field(ring, walk, space, 0.2, 0.0)
+    assert field.at(np.zeros((1, 2)), 0.0)[0] < 0.0
+    team = Team(["disc"], LIMITS)
+    state = team.initial_state(np.array([[0.0, 0.0, 0.0]]))
+    movers = _movers(ring, walk, space)
+    still = np.zeros((1, 2))
+    flag = np.array([True])
+    led, _, _, _ = open_plane_step(team, state, state, still, np.ones(1, bool), dt, np.ones(1),
+                                   space, movers, field=field, t=0.0, idle=np.ones(1, bool),
+                                   escaping=flag)
+    alone, _, _, _ = open_plane_step(team, state, state, still, np.ones(1, bool), dt,
+                                     np.ones(1), space, movers)
+    np.testing.assert_array_equal(led, alone)
