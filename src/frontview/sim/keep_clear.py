@@ -30,8 +30,8 @@ field's best point within its reach instead: a pocket that closes round it
 seconds later is seen while its gaps are still open. A robot so led keeps to
 its way out until the value where it stands is :data:`EXIT_MARGIN`
 (:data:`RESUME_MARGIN` with a goal); one for which the forecast has no way
-out left is not led (every cell ties there) but left to the avoidance. Robots out of reach of
-every target keep their command bit for bit. A unicycle cannot drive the safe
+out left is not led (every cell ties there) but left to the avoidance.
+Robots out of reach of every target keep their command bit for bit. A unicycle cannot drive the safe
 velocity at once: as in worlds it picks among its reachable commands over a
 horizon, and leaves a closing pocket of targets while a way out is open
 (:func:`frontview.sim.give_way.give_way`, without walls, and without the
@@ -162,6 +162,11 @@ def open_plane_step(
         The time now, s (the field's clock).
     idle : ndarray of bool, shape (M,), optional
         Robots without a goal: the field leads them from :data:`IDLE_MARGIN` on.
+    escaping : ndarray of bool, shape (M,), optional
+        The robots the field led and that are not yet clear, updated in place:
+        the simulator keeps one per run, so a led robot keeps to its way out
+        until it stands :data:`EXIT_MARGIN` clear (:data:`RESUME_MARGIN` with
+        a goal).
 
     Returns
     -------
@@ -181,9 +186,11 @@ def open_plane_step(
         return out, moved, turned, 0
     lead = np.zeros(len(p), dtype=bool)
     if field is not None:
-        level = LEAD_MARGIN if idle is None else np.where(idle, IDLE_MARGIN, LEAD_MARGIN)
+        free = np.zeros(len(p), dtype=bool) if idle is None else idle
+        level = np.where(free, IDLE_MARGIN, LEAD_MARGIN)
+        clear = np.where(free, EXIT_MARGIN, RESUME_MARGIN)
         command, lead = _follow_field(team, view, command, alive, dt, max_speed, field, t,
-                                      level, escaping)
+                                      level, clear, escaping)
     gap = np.hypot(p[:, None, 0] - q[None, :, 0], p[:, None, 1] - q[None, :, 1])
     closing = max_speed[:, None] + np.hypot(u[:, 0], u[:, 1])[None, :]
     near = alive & (gap < r + rk[None, :] + closing * max(_TAU, dt)).any(axis=1)
@@ -253,17 +260,16 @@ def open_plane_step(
 
 def _follow_field(team: Team, view: FloatArray, command: FloatArray, alive: np.ndarray,
                   dt: float, max_speed: FloatArray, field: SafetyField, t: float,
-                  level: FloatArray | float, escaping: np.ndarray | None = None,
-                  ) -> tuple[FloatArray, np.ndarray]:
+                  level: FloatArray, clear: FloatArray,
+                  escaping: np.ndarray | None = None) -> tuple[FloatArray, np.ndarray]:
     """Commands of the robots whose step would leave them a field value below ``level``
-    (or that are ``escaping`` and not yet :data:`EXIT_MARGIN` clear) replaced by the way to
-    the field's best cell within reach, where that does better; and which robots it leads.
+    (or that are ``escaping`` and stand below ``clear``) replaced by the way to the field's
+    best cell within reach, where that does better; and which robots it leads.
     ``escaping`` is updated in place."""
     stepped, _, _ = team.step(view, command, dt, ~alive)
     value = field.at(stepped[:, :2], t + dt)
     lead = alive & (value < level)
     if escaping is not None:
-        clear = np.where(np.asarray(level) > LEAD_MARGIN, EXIT_MARGIN, RESUME_MARGIN)
         escaping &= alive & (field.at(view[:, :2], t) < clear)
         lead |= escaping
     if not lead.any():
@@ -275,9 +281,9 @@ def _follow_field(team: Team, view: FloatArray, command: FloatArray, alive: np.n
     heading = view[rows, 2]
     way, best = field.escape(p, t, prefer=p + field.speed * ahead * np.column_stack(
         [np.cos(heading), np.sin(heading)]))
-    # only where the way out ranks above the commanded step
-    # a robot with no way out in the forecast is left to the avoidance below: every cell
-    # ties at the same worst margin there, and the field would hold it where it stands
+    # only where the way out ranks above the commanded step, and where there is one: with no
+    # way out every cell ties at the same worst margin, and the field would hold the robot
+    # where it stands (the avoidance below moves it)
     better = (best > field.at(stepped[rows, :2], t + dt, ranked=True)) & (best >= 0.0)
     rows, p, way = rows[better], p[better], way[better]
     lead = np.zeros_like(lead)
