@@ -6,6 +6,7 @@ import dataclasses
 import math
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -270,6 +271,49 @@ def test_a_robot_keeps_the_way_out_it_took_while_it_stays_as_good():
                     state[:, :2], np.full(1, 0.6), movers, DT, previous=np.array([other]))
     assert kept.choice[0] == other
     assert np.allclose(kept.command[0], fresh.command[0] * [1.0, -1.0], atol=1e-9)
+
+
+def test_refining_leaves_a_clear_way_out_as_it_was():
+    # the person walking straight at the standing robot: turning off north or south keeps
+    # clear, so the directions halfway between the fan's are not looked at
+    state = np.array([[3.0, 2.0, 0.0, 0.0, 0.0]])
+    movers = _movers([3.8, 2.0], [-0.3, 0.0])
+
+    def way(refine):
+        return give_way(state, np.zeros((1, 2)), np.zeros((1, 2)), np.arange(1), LIMITS, None,
+                        R, state[:, :2], np.full(1, 0.6), movers, DT, mates=False,
+                        refine=refine)
+
+    plain, refined = way(False), way(True)
+    assert plain.handled[0] and refined.choice[0] == plain.choice[0]
+    assert np.array_equal(refined.command, plain.command)
+
+
+def test_refining_takes_the_way_between_two_directions_of_the_fan():
+    # a robot heading east at full speed, people standing round it 0.8 m away from 60 to
+    # 300 degrees (the one behind walking at it) and two 0.9 m ahead, 0.5 m either side of
+    # the line 11.25 degrees south of east: the best direction of the fan (22.5 degrees
+    # apart: south of east at full speed) runs into a disc, and the one halfway between
+    # it and east ranks better: the robot turns half as fast
+    a = -math.pi / 16
+    ahead = np.array([math.cos(a), math.sin(a)]) * 0.9
+    side = np.array([-math.sin(a), math.cos(a)]) * 0.5
+    ring = np.deg2rad(np.arange(60, 301, 30))
+    q = np.vstack([ahead + side, ahead - side, 0.8 * np.column_stack([np.cos(ring),
+                                                                     np.sin(ring)])])
+    u = np.zeros_like(q)
+    u[2 + 4] = [0.3, 0.0]  # the one at 180 degrees
+    state = np.array([[0.0, 0.0, 0.0, 0.6, 0.0]])
+
+    def way(refine):
+        return give_way(state, np.array([[0.6, 0.0]]), np.array([[0.6, 0.0]]), np.arange(1),
+                        LIMITS, None, R, state[:, :2], np.full(1, 0.6),
+                        (q, u, np.full(len(q), 0.3)), DT, mates=False, refine=refine)
+
+    plain, refined = way(False), way(True)
+    assert plain.handled[0] and refined.choice[0] == plain.choice[0]
+    assert plain.command[0, 1] < 0.0
+    assert refined.command[0, 1] == pytest.approx(plain.command[0, 1] / 2)
 
 
 def test_a_robot_leaves_a_kept_way_out_that_a_person_catches_up_on():

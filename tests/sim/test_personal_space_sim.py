@@ -15,6 +15,7 @@ from frontview.evaluation import ViewSpec
 from frontview.experiments.generator import GeneratorConfig, generate_scenario
 from frontview.experiments.suite import SUITES
 from frontview.metrics.scores import clearance_breaches, compute_metrics, min_target_distance
+from frontview.policies.registry import split_policy_spec
 from frontview.scenario import load_scenario, parse_scenario, simulate
 from frontview.sim import Simulation
 from frontview.targets import ConstantVelocity
@@ -194,6 +195,23 @@ def test_a_unicycle_a_person_walks_into_a_corner_leaves_while_it_can():
     member = {m.name: m for m in SUITES["v3"]}["world-few"]
     cfg = GeneratorConfig.from_dict({**member.generator, "duration": 55.0})
     trace = simulate(generate_scenario(cfg, seed=2).scenario, seed=2)
+    closest = min_target_distance(trace)
+    assert closest is not None and closest >= 0.5
+
+
+def test_a_unicycle_squeezed_between_two_people_leaves_outside_the_clearance():
+    # suite v3 battery-open, seed 5, policy frontal: at 42.3 s robot 10 films person 1 from
+    # 0.57 m, between it and person 0 (1.4 m apart, walking at each other). It leaves
+    # sideways at full speed. Of give_way's directions, 22.5 degrees apart, due east scored
+    # worse over the long look and the next one passed person 1 at 0.494 m; in the open
+    # plane a robot whose best direction still runs into someone also tries the two halfway
+    # to its neighbours (refine), and one of them keeps it clear
+    member = {m.name: m for m in SUITES["v3"]}["battery-open"]
+    cfg = GeneratorConfig.from_dict({**member.generator, "duration": 45.0})
+    doc = dict(generate_scenario(cfg, seed=5).document)
+    _, options = split_policy_spec("frontal")
+    doc["policy"] = {**doc["policy"], **options}
+    trace = simulate(parse_scenario(doc, file="battery-open-5.yaml"), seed=5)
     closest = min_target_distance(trace)
     assert closest is not None and closest >= 0.5
 

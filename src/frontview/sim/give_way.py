@@ -27,10 +27,11 @@ themselves; beyond them, the discs walking on past where it ends, in closed
 form, at half weight), then of least violation summed over the horizon (inside a disc
 already, the worst is the present one whatever the robot does), then the one
 that ends nearest to where the reference leads and keeps a margin off the
-walls. A robot keeps the candidate it took on the last step while that stays
-within :data:`COMMIT` of the best: one that switches between two ways out
-every step turns on the spot and takes neither. Robots that are not
-threatened keep their command bit for bit. Each robot looks only at the
+walls; optionally (``refine``, the open plane), when the direction it took still runs
+into a disc, also the two halfway between it and its neighbours. A robot keeps the
+candidate it took on the last step while that stays within :data:`COMMIT` of the best:
+one that switches between two ways out every step turns on the spot and takes neither.
+Robots that are not threatened keep their command bit for bit. Each robot looks only at the
 movers within its reach over the horizons. In the open plane there are no
 walls, and the robots pass through each other (``mates=False``).
 """
@@ -126,6 +127,7 @@ def give_way(
     max_speed: FloatArray, movers: tuple[FloatArray, FloatArray, FloatArray], dt: float,
     *, horizon: float = HORIZON, escape: float = ESCAPE, mates: bool = True,
     previous: np.ndarray | None = None, after: float = AFTER, watchers: np.ndarray | None = None,
+    refine: bool = False,
 ) -> GiveWay:
     """Commands of the unicycles ``rows``, changed where they would run into a mover.
 
@@ -172,6 +174,12 @@ def give_way(
         while it does at most :data:`COMMIT` worse than the best (a robot that
         switches between two ways out every step turns on the spot and takes
         neither).
+    refine : bool, optional
+        Whether a robot whose best direction of the fan still runs into a disc also tries
+        the two halfway to its neighbours, and takes one that ranks better (default
+        False). The fan's directions are 22.5 degrees apart: a robot squeezed between
+        two people can have its way out between two of them. :attr:`GiveWay.choice`
+        stays the fan's (the refinement is made again on each step).
 
     Returns
     -------
@@ -243,6 +251,10 @@ def give_way(
         pick = np.where(keep, at, pick)
     out = command.copy()
     chosen = first[np.arange(len(rows)), pick]
+    if refine:
+        chosen = _refined(chosen, pick, usable, worst, sc, state, rows, limits, world, radius,
+                          positions, max_speed, near, dt, n_later, reference, long, mates,
+                          after)
     out[rows[usable]] = chosen[usable]
     handled, stop, cornered = none.copy(), none.copy(), none.copy()
     handled[rows[usable]] = True
@@ -251,6 +263,46 @@ def give_way(
     choice = np.full(m, -1)
     choice[rows[usable]] = pick[usable]
     return GiveWay(out, handled, stop, cornered, choice)
+
+
+def _refined(
+    chosen: FloatArray, pick: np.ndarray, usable: np.ndarray, worst: FloatArray, sc: _Scores,
+    state: FloatArray, rows: np.ndarray, limits: UnicycleLimits, world: Region | None,
+    radius: float, positions: FloatArray, max_speed: FloatArray, near: _Near, dt: float,
+    n_later: int, reference: FloatArray, long: float, mates: bool, after: float,
+) -> FloatArray:
+    """``chosen`` first-step commands, replaced where a direction halfway between the picked
+    fan direction and a neighbour ranks better (same speed, same reversing). Only where the
+    pick still runs into a disc: a clear way out stays as it was."""
+    i = np.flatnonzero(usable & (pick >= 3) & (worst[np.arange(len(pick)), pick] > 0.0))
+    if not len(i):
+        return chosen
+    block, k = np.divmod(pick[i] - 3, _DIRECTIONS)
+    share = np.asarray(_SPEEDS)[block // 2]
+    angle = (k[:, None] + np.array([-0.5, 0.5])) * (_TWO_PI / _DIRECTIONS)  # (n, 2)
+    vmax = _per(limits.max_speed, rows[i], len(positions)) * share
+    half = np.stack([np.cos(angle), np.sin(angle)], axis=-1) * vmax[:, None, None]
+    # the reference first (the cost is the miss of where it leads, as for the fan), then
+    # both ways of driving each (forward only, reversing too); the other way is masked
+    ref = np.concatenate([reference[rows[i]][:, None], half, half], axis=1)
+    back = np.array([False, False, False, True, True])
+    sc2 = _score(state[rows[i]], ref, back, np.zeros(5, dtype=bool), rows[i], limits, world,
+                 radius, positions, max_speed, near.take(i), dt, n_later, reference, long,
+                 mates=mates, after=after)
+    same = back[None, 1:] == (block % 2 == 1)[:, None]
+    w2 = np.where(sc2.ok[:, 1:] & same, np.maximum(sc2.viol[:, 1:], 0.0), np.inf)
+    # ranked as the fan is: least worst, then least summed, then the cheapest
+    w = np.column_stack([worst[i, pick[i]], w2])
+    t = np.column_stack([sc.total[i, pick[i]], sc2.total[:, 1:]])
+    c = np.column_stack([sc.cost[i, pick[i]], sc2.cost[:, 1:]])
+    tied = w <= w.min(axis=1, keepdims=True) + _TIE
+    tt = np.where(tied, t, np.inf)
+    tied &= tt <= tt.min(axis=1, keepdims=True) + _TIE
+    best = np.argmin(np.where(tied, c, np.inf), axis=1)
+    out = chosen.copy()
+    better = best > 0
+    out[i[better]] = sc2.first[np.flatnonzero(better), best[better]]
+    return out
 
 
 def _candidates(reference: FloatArray, vmax: FloatArray,

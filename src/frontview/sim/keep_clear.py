@@ -35,7 +35,8 @@ Robots out of reach of every target keep their command bit for bit. A unicycle c
 velocity at once: as in worlds it picks among its reachable commands over a
 horizon, and leaves a closing pocket of targets while a way out is open
 (:func:`frontview.sim.give_way.give_way`, without walls, and without the
-other robots, which it passes through here). A body that does not move
+other robots, which it passes through here; with people alone to give way to, it also
+tries the directions halfway between the fan's, ``refine``). A body that does not move
 exactly at its reference and was not handled so has its actual step checked
 against the step-safety half-planes, as in :mod:`frontview.sim.world_mode`;
 when it fails (the body cannot yet turn or speed up to the safe velocity) the
@@ -225,7 +226,7 @@ def open_plane_step(
         # robots the field leads look only as far as a collision (the field looked on)
         way = give_way(view, command, safe_v, np.flatnonzero(rows_uni), team.limits, None, r,
                        p, max_speed, (q, u, rk), dt, mates=False, previous=previous,
-                       watchers=movers.watcher, **long)
+                       watchers=movers.watcher, refine=True, **long)
         command, handled, halt = way.command, handled | way.handled, halt | way.stop
         stops += int(way.stop.sum())
         if memory is not None:
