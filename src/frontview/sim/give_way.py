@@ -236,10 +236,7 @@ def give_way(
     # least worst violation first; among (near) equals, the least violation summed over
     # the horizon (inside a disc already, the worst is the present one whatever the
     # robot does), then the cheapest
-    tied = worst <= best + _TIE
-    total = np.where(tied, sc.total, np.inf)
-    tied &= total <= total.min(axis=1, keepdims=True) + _TIE
-    pick = np.argmin(np.where(tied, cost, np.inf), axis=1)
+    pick = _rank(worst, sc.total, cost)
     usable = np.isfinite(best[:, 0])
     if previous is not None:
         last = previous[rows]
@@ -263,6 +260,15 @@ def give_way(
     choice = np.full(m, -1)
     choice[rows[usable]] = pick[usable]
     return GiveWay(out, handled, stop, cornered, choice)
+
+
+def _rank(worst: FloatArray, total: FloatArray, cost: FloatArray) -> np.ndarray:
+    """Each row's best candidate ``(n, C)``: least worst violation, then (among equals) least
+    summed, then the cheapest."""
+    tied = worst <= worst.min(axis=1, keepdims=True) + _TIE
+    summed = np.where(tied, total, np.inf)
+    tied &= summed <= summed.min(axis=1, keepdims=True) + _TIE
+    return np.asarray(np.argmin(np.where(tied, cost, np.inf), axis=1))
 
 
 def _refined(
@@ -291,14 +297,10 @@ def _refined(
                  mates=mates, after=after)
     same = back[None, 1:] == (block % 2 == 1)[:, None]
     w2 = np.where(sc2.ok[:, 1:] & same, np.maximum(sc2.viol[:, 1:], 0.0), np.inf)
-    # ranked as the fan is: least worst, then least summed, then the cheapest
-    w = np.column_stack([worst[i, pick[i]], w2])
-    t = np.column_stack([sc.total[i, pick[i]], sc2.total[:, 1:]])
-    c = np.column_stack([sc.cost[i, pick[i]], sc2.cost[:, 1:]])
-    tied = w <= w.min(axis=1, keepdims=True) + _TIE
-    tt = np.where(tied, t, np.inf)
-    tied &= tt <= tt.min(axis=1, keepdims=True) + _TIE
-    best = np.argmin(np.where(tied, c, np.inf), axis=1)
+    # ranked as the fan is, the pick in column 0
+    best = _rank(np.column_stack([worst[i, pick[i]], w2]),
+                 np.column_stack([sc.total[i, pick[i]], sc2.total[:, 1:]]),
+                 np.column_stack([sc.cost[i, pick[i]], sc2.cost[:, 1:]]))
     out = chosen.copy()
     better = best > 0
     out[i[better]] = sc2.first[np.flatnonzero(better), best[better]]
