@@ -288,22 +288,20 @@ def _refined(
     angle = (k[:, None] + np.array([-0.5, 0.5])) * (_TWO_PI / _DIRECTIONS)  # (n, 2)
     vmax = _per(limits.max_speed, rows[i], len(positions)) * share
     half = np.stack([np.cos(angle), np.sin(angle)], axis=-1) * vmax[:, None, None]
-    # the reference first (the cost is the miss of where it leads, as for the fan), then
-    # both ways of driving each (forward only, reversing too); the other way is masked
-    ref = np.concatenate([reference[rows[i]][:, None], half, half], axis=1)
-    back = np.array([False, False, False, True, True])
-    sc2 = _score(state[rows[i]], ref, back, np.zeros(5, dtype=bool), rows[i], limits, world,
+    # driven as the pick is (forward only, or reversing too); the cost is the miss of where
+    # the reference leads, as for the fan
+    back = np.repeat((block % 2 == 1)[:, None], 2, axis=1)
+    sc2 = _score(state[rows[i]], half, back, np.zeros(2, dtype=bool), rows[i], limits, world,
                  radius, positions, max_speed, near.take(i), dt, n_later, reference, long,
-                 mates=mates, after=after)
-    same = back[None, 1:] == (block % 2 == 1)[:, None]
-    w2 = np.where(sc2.ok[:, 1:] & same, np.maximum(sc2.viol[:, 1:], 0.0), np.inf)
+                 mates=mates, after=after, aim=reference[rows[i]])
+    w2 = np.where(sc2.ok, np.maximum(sc2.viol, 0.0), np.inf)
     # ranked as the fan is, the pick in column 0
     best = _rank(np.column_stack([worst[i, pick[i]], w2]),
-                 np.column_stack([sc.total[i, pick[i]], sc2.total[:, 1:]]),
-                 np.column_stack([sc.cost[i, pick[i]], sc2.cost[:, 1:]]))
+                 np.column_stack([sc.total[i, pick[i]], sc2.total]),
+                 np.column_stack([sc.cost[i, pick[i]], sc2.cost]))
     out = chosen.copy()
     better = best > 0
-    out[i[better]] = sc2.first[np.flatnonzero(better), best[better]]
+    out[i[better]] = sc2.first[np.flatnonzero(better), best[better] - 1]
     return out
 
 
@@ -419,15 +417,16 @@ def _score(
     limits: UnicycleLimits, world: Region | None, radius: float, positions: FloatArray,
     max_speed: FloatArray, movers: _Near, dt: float,
     n_later: int, velocities: FloatArray, horizon: float, *, first: FloatArray | None = None,
-    mates: bool = True, soon: float = 0.0, after: float = AFTER,
+    mates: bool = True, soon: float = 0.0, after: float = AFTER, aim: FloatArray | None = None,
 ) -> _Scores:
     """Score candidates ``ref`` ``(n, C, 2)`` for the robots ``rows`` (states ``state``).
 
     A candidate is a planar velocity ``ref[:, c]`` tracked by :func:`_law`
-    (backwards too where ``reverse[c]``) over the horizon, after a first step that
-    is an emergency stop where ``halt[c]``; ``first`` replaces the commands of the
-    first step. Later samples count less the further ahead they are. Without
-    ``mates`` the other robots are not looked at.
+    (backwards too where ``reverse[c]``, ``(C,)`` or per robot ``(n, C)``) over the
+    horizon, after a first step that is an emergency stop where ``halt[c]``;
+    ``first`` replaces the commands of the first step. Later samples count less the
+    further ahead they are. Without ``mates`` the other robots are not looked at.
+    The cost is the miss of where ``aim`` ``(n, 2)`` leads (default: ``ref[:, 0]``).
     """
     n, c, _ = ref.shape
     q, u, rk = movers.positions, movers.velocities, movers.radius  # (n, k, ...): per robot
@@ -435,7 +434,7 @@ def _score(
     lim = limits.take(who)
     s0 = np.repeat(state, c, axis=0)
     flat = ref.reshape(-1, 2)
-    back = np.tile(reverse, n)
+    back = np.broadcast_to(reverse, (n, c)).reshape(-1)
     cmd = _law(s0, flat, back) if first is None else first.reshape(-1, 2)
     s1 = unicycle_step(s0, cmd, lim, dt, halt=np.tile(halt, n) if halt.any() else None).state
     p0 = s0[:, :2]
@@ -521,8 +520,8 @@ def _score(
         worst = 0.5 * (rr - gap).max(axis=2).reshape(-1)
         viol = np.maximum(viol, worst)
         total += np.maximum(worst, 0.0)
-    aim = state[:, :2] + ref[:, 0] * t  # where the first reference leads, (n, 2)
-    miss = s[:, :2] - np.repeat(aim, c, axis=0)
+    lead = ref[:, 0] if aim is None else aim
+    miss = s[:, :2] - np.repeat(state[:, :2] + lead * t, c, axis=0)  # where ``lead`` leads
     cost = (miss ** 2).sum(-1) + wall_pen
     return _Scores(viol.reshape(n, c), cost.reshape(n, c), ok.reshape(n, c),
                    cmd.reshape(n, c, 2), step_viol.reshape(n, c), near_viol.reshape(n, c),
