@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 import shapely
@@ -86,6 +88,8 @@ def test_clearances_hold(seed, m, k, n_obs):
     ({"controller": None}, "GeneratorConfig.controller must be one of"),
     ({"personal_space": -0.5}, r"GeneratorConfig.personal_space must be >= 0, got -0.5"),
     ({"personal_space": "far"}, "GeneratorConfig.personal_space must be >= 0, got 'far'"),
+    ({"foresight": -1.0}, r"GeneratorConfig.foresight must be >= 0, got -1.0"),
+    ({"foresight": math.inf}, r"GeneratorConfig.foresight must be >= 0, got inf"),
 ])
 def test_config_validation(kwargs, match):
     with pytest.raises(ValueError, match=match):
@@ -145,6 +149,10 @@ def test_personal_space_goes_into_the_document_and_targets_start_outside_it():
         assert "personal_space" not in base.document
         assert spaced.document["personal_space"] == 0.5
         assert spaced.scenario.personal_space == 0.5
+        assert "foresight" not in spaced.document and spaced.scenario.foresight == 0.0
+        ahead = generate_scenario(GeneratorConfig(personal_space=0.5, foresight=12.0, **cfg),
+                                  seed=seed)
+        assert ahead.document["foresight"] == 12.0 and ahead.scenario.foresight == 12.0
         robots = np.array([rb.position for rb in spaced.scenario.robots])
         assert robots.tolist() == [list(rb.position) for rb in base.scenario.robots]
         starts = np.array([t.start for t in spaced.scenario.targets])

@@ -348,3 +348,35 @@ def test_a_robots_own_target_is_left_out_beyond_the_escape_horizon():
     assert other.handled[0]
     assert own.command is command and not own.handled[0]
     assert blind.command is command and not blind.handled[0]
+
+
+def _lead(state, movers, reference):
+    from frontview.sim.foresight import safety_field
+    from frontview.sim.give_way import lead_out
+
+    limits = UnicycleLimits(max_speed=0.25)
+    state = np.atleast_2d(np.asarray(state, float))
+    reference = np.atleast_2d(np.asarray(reference, float))
+    field = safety_field(movers[0], movers[1], 0.5, 0.2, 0.0)
+    command = track_velocity(state, reference)
+    way = lead_out(state, command, reference, np.arange(len(state)), limits, 0.25,
+                   state[:, :2], np.full(len(state), 0.25), movers, DT, field, 0.0)
+    return command, way
+
+
+def test_a_led_unicycle_facing_away_from_its_way_out_reverses_onto_it():
+    # the field's way out is straight behind a robot facing a person who walks at it: the
+    # tracking law turns it on the spot first (no speed), the person closing meanwhile;
+    # what it can drive of the way out is reversing at once, at full speed
+    command, way = _lead([[0.0, 0.0, 0.0, 0.0, 0.0]],
+                         _movers([[0.75, 0.0]], [[-0.08, 0.0]], 0.25), [[-0.2, 0.0]])
+    assert command[0, 0] == 0.0 and command[0, 1] < 0.0  # tracking: turning in place
+    assert way.handled[0] and not way.stop[0]
+    assert way.command[0].tolist() == [-0.25, 0.0]
+
+
+def test_a_led_unicycle_out_of_every_persons_reach_keeps_its_command():
+    command, way = _lead([[0.0, 0.0, 0.0, 0.0, 0.0]],
+                         _movers([[9.0, 9.0]], [[-0.08, 0.0]], 0.25), [[-0.2, 0.0]])
+    assert way.command is command
+    assert not way.handled.any() and way.choice.tolist() == [-1]

@@ -77,8 +77,10 @@ def test_arc_hull_of_a_straight_step_is_its_end_twice_over():
 def test_a_robot_the_field_leads_keeps_to_its_way_out_until_it_is_clear():
     # one person standing at the origin: the field's value at a point is its distance less
     # the clearance (capped); a filming robot 0.6 m away (value 0.1, above LEAD_MARGIN)
-    # holding still is not led, unless it is already escaping and not yet RESUME_MARGIN
-    # clear; 0.5 m beyond that it is released and keeps its command
+    # holding still is not led, and one 0.51 m away (0.01) is, away from the person;
+    # once escaping it stays so until RESUME_MARGIN clear (at 0.6 m its risk is the least
+    # within reach, to the tie: it has nowhere better to go, and stands); 0.5 m beyond
+    # that it is released and keeps its command
     from frontview.sim.foresight import safety_field
     from frontview.sim.keep_clear import LEAD_MARGIN, RESUME_MARGIN
 
@@ -88,23 +90,25 @@ def test_a_robot_the_field_leads_keeps_to_its_way_out_until_it_is_clear():
     movers = _movers([[0.0, 0.0]], [[0.0, 0.0]], space)
     still = np.zeros((1, 2))
     assert LEAD_MARGIN < 0.1 < RESUME_MARGIN < 0.6
-    for escaping, x, led in ((False, 0.6, False), (True, 0.6, True), (True, 1.1, False)):
+    for escaping, x, flagged, moves in ((False, 0.6, False, False), (False, 0.51, True, True),
+                                        (True, 0.6, True, False), (True, 1.1, False, False)):
         state = team.initial_state(np.array([[x, 0.0, 0.0]]))
         flag = np.array([escaping])
         out, _, _, _ = open_plane_step(team, state, state, still, np.ones(1, bool), dt,
                                        np.ones(1), space, movers, field=field, t=0.0,
                                        idle=np.zeros(1, bool), escaping=flag)
-        assert bool(flag[0]) == led
+        assert bool(flag[0]) == flagged
         moved = float(np.hypot(*(out[0, :2] - state[0, :2])))
-        assert (moved > 0.0) == led  # led: it drives on away from the person
-        if led:
+        assert (moved > 0.0) == moves
+        if moves:  # away from the person
             assert np.hypot(*out[0, :2]) > x
 
 
-def test_a_robot_the_forecast_has_no_way_out_for_is_left_to_the_avoidance():
+def test_a_robot_the_forecast_has_no_way_out_for_is_led_where_it_runs_least_risk():
     # six people on a 0.7 m ring walk inwards: their gaps are shut, and the middle closes in
-    # 4 s; every cell there ties at the same worst margin, so the field does not lead the
-    # robot: its step is the one without the field
+    # 4 s: the forecast has no way out (the value is negative everywhere in reach), and the
+    # value's way out would be wherever its worst breach is least; the risk leads the
+    # robot to where it runs the least
     from frontview.sim.foresight import safety_field
 
     space, dt = 0.5, 0.05
@@ -112,9 +116,12 @@ def test_a_robot_the_forecast_has_no_way_out_for_is_left_to_the_avoidance():
     ring = 0.7 * np.column_stack([np.cos(a), np.sin(a)])
     walk = -0.05 * np.column_stack([np.cos(a), np.sin(a)])
     field = safety_field(ring, walk, space, 0.2, 0.0)
-    assert field.at(np.zeros((1, 2)), 0.0)[0] < 0.0
+    start = np.array([[0.1, 0.05]])
+    reach = start + 0.1 * np.column_stack([np.cos(np.arange(8) * np.pi / 4),
+                                           np.sin(np.arange(8) * np.pi / 4)])
+    assert np.all(field.at(np.vstack([start, reach]), 0.0) < 0.0)
     team = Team(["disc"], LIMITS)
-    state = team.initial_state(np.array([[0.0, 0.0, 0.0]]))
+    state = team.initial_state(np.array([[*start[0], 0.0]]))
     movers = _movers(ring, walk, space)
     still = np.zeros((1, 2))
     flag = np.array([True])
@@ -123,4 +130,8 @@ def test_a_robot_the_forecast_has_no_way_out_for_is_left_to_the_avoidance():
                                    escaping=flag)
     alone, _, _, _ = open_plane_step(team, state, state, still, np.ones(1, bool), dt,
                                      np.ones(1), space, movers)
-    np.testing.assert_array_equal(led, alone)
+    assert not np.array_equal(led, alone)  # led, not left to the avoidance
+    way, _ = field.escape(start, 0.0)
+    ahead = field.arrival(0.0)
+    assert field.risk_at(way, ahead)[0] < field.risk_at(start, ahead)[0]  # less than staying
+    assert np.dot(led[0, :2] - start[0], way[0] - start[0]) > 0.0  # towards it

@@ -16,7 +16,7 @@ from frontview.experiments.generator import GeneratorConfig, generate_scenario
 from frontview.experiments.suite import SUITES
 from frontview.metrics.scores import clearance_breaches, compute_metrics, min_target_distance
 from frontview.policies.registry import split_policy_spec
-from frontview.scenario import load_scenario, parse_scenario, simulate
+from frontview.scenario import build_simulation, load_scenario, parse_scenario, simulate
 from frontview.sim import Simulation
 from frontview.targets import ConstantVelocity
 from frontview.world.region import Region
@@ -233,21 +233,37 @@ def test_in_a_builtin_world_no_robot_comes_closer_than_the_clearance(seed):
     assert closest is not None and closest >= 0.5
 
 
-def test_personal_space_in_scenario_files(tmp_path):
-    doc = {"sim": {"duration": 1.0}, "view": {"d_opt": 0.6, "sigma": 0.12},
-           "robots": [{"position": [0, 0]}],
-           "targets": [{"kind": "constant_velocity", "start": [1, 0], "velocity": [0.1, 0]}]}
-    assert parse_scenario(doc, file="s.yaml").personal_space == 0.0
-    assert parse_scenario({**doc, "personal_space": 0.5}, file="s.yaml").personal_space == 0.5
-    assert parse_scenario({**doc, "personal_space": None}, file="s.yaml").personal_space == 0.0
-    with pytest.raises(ScenarioError, match=r"^s\.yaml: personal_space: expected a distance in "
-                       r"metres in \[0, 1e\+09\], found -0\.5$"):
-        parse_scenario({**doc, "personal_space": -0.5}, file="s.yaml")
-    with pytest.raises(ScenarioError, match=r"^s\.yaml: personal_space: expected a number, "
-                       r"found 'far'$"):
-        parse_scenario({**doc, "personal_space": "far"}, file="s.yaml")
-    with pytest.raises(ScenarioError, match=r"personal_space: expected a finite number"):
-        parse_scenario({**doc, "personal_space": math.inf}, file="s.yaml")
+_ONE_TARGET = {"sim": {"duration": 1.0}, "view": {"d_opt": 0.6, "sigma": 0.12},
+               "robots": [{"position": [0, 0]}],
+               "targets": [{"kind": "constant_velocity", "start": [1, 0],
+                            "velocity": [0.1, 0]}]}
+
+
+def test_personal_space_and_foresight_in_scenario_files():
+    def read(**keys):
+        return parse_scenario({**_ONE_TARGET, **keys}, file="s.yaml")
+
+    assert read().personal_space == 0.0 and read().foresight == 0.0  # both off
+    assert read(personal_space=0.5).personal_space == 0.5
+    assert read(personal_space=None).personal_space == 0.0
+    assert read(foresight=6).foresight == 6.0
+    assert read(foresight=0).foresight == read(foresight=None).foresight == 0.0
+    assert build_simulation(read(personal_space=0.5, foresight=12)).foresight == 12.0
+
+
+@pytest.mark.parametrize("key, value, message", [
+    ("personal_space", -0.5, r"^s\.yaml: personal_space: expected a distance in metres in "
+                             r"\[0, 1e\+09\], found -0\.5$"),
+    ("personal_space", "far", r"^s\.yaml: personal_space: expected a number, found 'far'$"),
+    ("personal_space", math.inf, r"personal_space: expected a finite number"),
+    ("foresight", -1, r"^s\.yaml: foresight: expected a time in seconds in \[0, 600\], "
+                      r"found -1$"),
+    ("foresight", "long", r"^s\.yaml: foresight: expected a number, found 'long'$"),
+    ("foresight", math.nan, r"foresight: expected a finite number"),
+])
+def test_bad_personal_space_or_foresight_in_a_file_is_one_clear_error(key, value, message):
+    with pytest.raises(ScenarioError, match=message):
+        parse_scenario({**_ONE_TARGET, key: value}, file="s.yaml")
 
 
 @pytest.mark.parametrize("seed", range(5))

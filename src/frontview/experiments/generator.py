@@ -105,6 +105,10 @@ class GeneratorConfig:
         The scenario's ``personal_space``, m (>= 0); default 0 (off, not
         written). Targets then start farther than it from every robot, as
         the clearance's guarantee assumes (:mod:`frontview.sim.keep_clear`).
+    foresight : float
+        The scenario's ``foresight``, s (>= 0): how far ahead the team forecasts
+        the crowd with personal space in the open plane
+        (:mod:`frontview.sim.foresight`); default 0 (off, not written).
 
     Examples
     --------
@@ -142,6 +146,7 @@ class GeneratorConfig:
     controller: str = "kanayama"
     world: bool = False
     personal_space: float = 0.0
+    foresight: float = 0.0
 
     def __post_init__(self) -> None:
         for name, low in (("n_cameras", 1), ("n_targets", 1), ("n_obstacles", 0),
@@ -163,7 +168,7 @@ class GeneratorConfig:
                      "battery_capacity"):
             _number(name, getattr(self, name), strict=True)
         for name in ("turn_std", "margin", "hysteresis", "per_meter", "per_radian", "idle_power",
-                     "personal_space"):
+                     "personal_space", "foresight"):
             _number(name, getattr(self, name), strict=False)
         if self.sleep_power is not None:
             _number("sleep_power", self.sleep_power, strict=False)
@@ -436,6 +441,8 @@ def generate_scenario(config: GeneratorConfig, *, seed: int) -> GeneratedScenari
     document["policy"] = policy
     if cfg.personal_space > 0.0:
         document["personal_space"] = cfg.personal_space
+    if cfg.foresight > 0.0:
+        document["foresight"] = cfg.foresight
     if cfg.world:
         document["world"] = {
             "boundary": [[0.0, 0.0], [w, 0.0], [w, h], [0.0, h]],

@@ -155,6 +155,7 @@ def build_simulation(scenario: Scenario, *, policy: Any = None) -> Simulation:
         traffic=scenario.traffic,
         idle=scenario.idle,
         personal_space=scenario.personal_space,
+        foresight=scenario.foresight,
         **stages,
     )
 

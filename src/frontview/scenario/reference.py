@@ -319,7 +319,7 @@ def scenario_schema() -> dict[str, Any]:
             "navigation": "NavigationParams", "traffic": "Traffic", "idle": "IdlePolicy",
             "perception": "Perception"}
     nullable = {"controller", "robot_defaults", "policy", "world", "navigation", "traffic",
-                "idle", "perception", "seed", "personal_space"}
+                "idle", "perception", "seed", "personal_space", "foresight"}
     props: dict[str, Any] = {}
     for key in s.TOP_KEYS:
         text = described.get(key) or scenario_docs.get(key, ("", ""))[1]
@@ -334,6 +334,8 @@ def scenario_schema() -> dict[str, Any]:
             schema = {"type": "integer", "minimum": 0}
         elif key == "personal_space":
             schema = {"type": "number", "minimum": 0}
+        elif key == "foresight":
+            schema = {"type": "number", "minimum": 0, "maximum": s.MAX_FORESIGHT}
         else:
             schema = {"type": "string"}
         if key in nullable:
@@ -341,6 +343,7 @@ def scenario_schema() -> dict[str, Any]:
         props[key] = {**schema, "description": plain(text)}
     props["description"]["default"] = ""
     props["personal_space"].update({"default": 0.0, UNIT: "m"})
+    props["foresight"].update({"default": 0.0, UNIT: "s"})
     out = {
         "$schema": DRAFT,
         "title": "frontview scenario",

@@ -48,7 +48,9 @@ everything else SI: metres, seconds, joules)::
 ``personal_space: 0.5`` (m, default 0: off) keeps every robot's centre at
 least that far from every target's centre, in the open plane and in worlds:
 goals move out of the targets' discs, and robots avoid targets as moving
-obstacles (:mod:`frontview.personal_space`).
+obstacles (:mod:`frontview.personal_space`). ``foresight: 12`` (s; default 0 or
+null: off) is how far ahead the team then forecasts the crowd in the open
+plane, to leave pockets of people before they close (:mod:`frontview.sim.foresight`).
 
 ``policy`` may also be just a name (``policy: nearest``). Its options are
 checked whatever else the file says: a misspelt one is an error with a "did
@@ -109,11 +111,14 @@ __all__ = ["PerceptionSpec", "RobotSpec", "Scenario", "parse_scenario"]
 TOP_KEYS = (
     "name", "description", "seed", "sim", "view", "controller",
     "robot_defaults", "robots", "targets", "policy", *WORLD_KEYS, "perception", "faults",
-    "personal_space",
+    "personal_space", "foresight",
 )
 ROBOT_POSE_KEYS = ("position", "heading_deg", "pan_deg")
 _BODY_KEYS = ("battery", "camera", "body")
 
+
+MAX_FORESIGHT = 600.0
+"""The longest ``foresight``, s (a forecast of walkers beyond minutes means nothing)."""
 
 VIEW_ANGLES = ("facing_offset", "fov")
 """ViewSpec fields written in degrees in files (``facing_offset_deg``, ``fov_deg``)."""
@@ -189,6 +194,11 @@ class Scenario:
         (>= 0; 0, the default, turns it off): goals are placed outside every
         target's disc of this radius and robots avoid targets as moving
         obstacles (:mod:`frontview.personal_space`).
+    foresight : float
+        With personal space in the open plane, the seconds over which the team
+        forecasts the believed targets to keep robots out of pockets that close
+        (>= 0; default 0, off; :data:`frontview.sim.foresight.HORIZON`, 12 s, is
+        the usual look; :mod:`frontview.sim.foresight`).
     """
 
     name: str
@@ -208,6 +218,7 @@ class Scenario:
     perception: PerceptionSpec | None = None
     faults: FaultPlan | None = None
     personal_space: float = 0.0
+    foresight: float = 0.0
 
     def __repr__(self) -> str:
         return (
@@ -338,6 +349,16 @@ def _personal_space(value: Any, ctx: r.Context) -> float:
     return float(space)
 
 
+def _foresight(value: Any, ctx: r.Context) -> float:
+    """The ``foresight`` key: a finite number of seconds >= 0 (null: 0, off)."""
+    if value is None:
+        return 0.0
+    seconds = r.convert(value, "number", False, ctx, degrees=False)
+    if not 0.0 <= seconds <= MAX_FORESIGHT:
+        raise ctx.error(f"a time in seconds in [0, {MAX_FORESIGHT:g}]", value)
+    return float(seconds)
+
+
 def parse_scenario(data: Any, *, file: str, source: str | None = None,
                    default_name: str = "scenario") -> Scenario:
     """Validate a loaded YAML document into a :class:`Scenario`.
@@ -400,6 +421,7 @@ def _parse(data: Any, *, file: str, source: str | None, default_name: str) -> Sc
     return Scenario(
         personal_space=_personal_space(data.get("personal_space", 0.0),
                                        ctx.key("personal_space")),
+        foresight=_foresight(data.get("foresight", 0.0), ctx.key("foresight")),
         name=name, description=description.strip(), source=source or file, seed=seed,
         sim=sim, view=view, policy=_policy(data.get("policy"), ctx.key("policy")),
         controller=controller, robots=robots, targets=targets, **world,

@@ -39,18 +39,24 @@ walls, and the robots pass through each other (``mates=False``).
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from collections.abc import Callable
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
+from scipy import special
 
 from .._validate import FloatArray
 from ..bodies.unicycle import HEADING_GAIN, track_velocity
 from ..dynamics.unicycle import UnicycleLimits, modulo, unicycle_step
 from ..world._geometry import closest_points_on_segments
 from ..world.region import Region
+from .foresight import DEPTH, expected_depth, forecast_error
 
-__all__ = ["AFTER", "COMMIT", "ESCAPE", "HORIZON", "SLACK", "WALL_MARGIN", "GiveWay", "arc_hull",
-           "give_way"]
+if TYPE_CHECKING:
+    from .foresight import SafetyField
+
+__all__ = ["AFTER", "BRAKE", "COMMIT", "ESCAPE", "HORIZON", "RISK_COMMIT", "SLACK", "WALL_MARGIN",
+           "GiveWay", "arc_hull", "give_way", "lead_out"]
 
 HORIZON = 1.5
 """Seconds within which a command that runs into a mover is replaced."""
@@ -70,6 +76,11 @@ only when the last way out is closing leaves along its edge."""
 COMMIT = 0.01
 """Metres of worst violation a robot's last candidate may lose to the best and still be
 kept."""
+BRAKE = 0.5
+"""Seconds within which a way out led by the crowd's risk (:func:`lead_out`) may not run into a
+disc (a robot at full speed stops within them): beyond, the risk weighs it."""
+RISK_COMMIT = 0.004
+"""Seconds of risk a led robot's last candidate may lose to the best and still be kept."""
 _SAMPLE = 0.1  # s between the horizon's samples after the first step
 _SPEEDS = (0.5, 1.0)  # candidate speeds, fractions of max_speed
 _DIRECTIONS = 16  # candidate directions, evenly round the circle
@@ -185,19 +196,10 @@ def give_way(
     -------
     GiveWay
     """
-    q, u, rk = movers
     m = len(positions)
     none = np.zeros(m, dtype=bool)
-    if not len(rows) or not len(q):
-        return GiveWay(command, none, none, none, np.full(m, -1))
-    p = state[rows, :2]
     long = max(escape, horizon)
-    reach = radius + rk[None, :] + (max_speed[rows, None] + np.hypot(u[:, 0], u[:, 1])) * (
-        long + after)
-    gap = np.hypot(p[:, None, 0] - q[None, :, 0], p[:, None, 1] - q[None, :, 1])
-    within = gap < reach
-    keep = within.any(axis=1)
-    rows, gap, within = rows[keep], gap[keep], within[keep]
+    rows, gap, within = _in_reach(state, rows, movers, radius, max_speed, long + after)
     if not len(rows):
         return GiveWay(command, none, none, none, np.full(m, -1))
     mine = (np.zeros(gap.shape, dtype=bool) if watchers is None
@@ -260,6 +262,102 @@ def give_way(
     choice = np.full(m, -1)
     choice[rows[usable]] = pick[usable]
     return GiveWay(out, handled, stop, cornered, choice)
+
+
+def lead_out(
+    state: FloatArray, command: FloatArray, reference: FloatArray, rows: np.ndarray,
+    limits: UnicycleLimits, radius: float, positions: FloatArray, max_speed: FloatArray,
+    movers: tuple[FloatArray, FloatArray, FloatArray], dt: float, field: SafetyField,
+    t: float, *, horizon: float = HORIZON, previous: np.ndarray | None = None,
+) -> GiveWay:
+    """Commands of the unicycles ``rows`` that the crowd's safety field leads out (the open
+    plane, no walls, robots passing through each other).
+
+    The field's way out assumes a robot that drives any way at once; a unicycle
+    must turn first, and a way out it cannot drive is lost while it turns.
+    Each robot tries :func:`give_way`'s candidates (the reference, a stop, the
+    fan at two speeds, forward and reversing) through its own dynamics over
+    ``horizon`` seconds and takes, among those that run into no disc within
+    :data:`BRAKE` (least worst violation there, if none), the one of least
+    risk: the expected seconds inside a clearance on the way, each
+    :data:`~frontview.sim.foresight.DEPTH` of depth a second more (the movers'
+    forecast error growing as the field's,
+    :func:`~frontview.sim.foresight.forecast_error`), plus the field's risk where
+    it ends (:meth:`~frontview.sim.foresight.SafetyField.risk_at`). A robot keeps
+    the candidate it took on the last step (``previous``) while that stays within
+    :data:`COMMIT` there and :data:`RISK_COMMIT` in risk of the best.
+
+    Parameters
+    ----------
+    state, command, reference, rows, limits, radius, positions, max_speed, movers, dt
+        As for :func:`give_way`; ``reference`` is the field's planar velocity to its way
+        out (the candidates' tracking cost is the miss of where it leads).
+    field : SafetyField
+    t : float
+        The time now, s (the field's clock).
+    horizon : float, optional
+        Seconds the candidates are held (>= dt).
+    previous : ndarray of int, shape (M,), optional
+        The last step's :attr:`GiveWay.choice`.
+
+    Returns
+    -------
+    GiveWay
+        ``cornered`` is all False (the choice weighs every candidate).
+    """
+    m = len(positions)
+    none = np.zeros(m, dtype=bool)
+    rows, gap, within = _in_reach(state, rows, movers, radius, max_speed, horizon)
+    if not len(rows):
+        return GiveWay(command, none, none, none, np.full(m, -1))
+    near = _Near.of(movers, gap, within, np.zeros(gap.shape, dtype=bool))
+    n_later = max(math.ceil((horizon - dt) / _SAMPLE - 1e-9), 0)
+    ref, back, halt = _candidates(reference[rows], _per(limits.max_speed, rows, m))
+    sc = _score(state[rows], ref, back, halt, rows, limits, None, radius, positions, max_speed,
+                near, dt, n_later, reference, horizon, mates=False, soon=BRAKE, after=0.0,
+                error=forecast_error)
+    n, c = sc.viol.shape
+    ends = field.risk_at(sc.end[..., :2].reshape(-1, 2), t + dt + n_later * _SAMPLE)
+    risk = sc.risk + ends.reshape(n, c)
+    worst = np.where(sc.ok, np.maximum(sc.soon, 0.0), np.inf)
+    # an emergency stop only when it does strictly better than every way of driving on
+    moving = np.delete(worst, 1, axis=1).min(axis=1)
+    worst[:, 1] = np.where(worst[:, 1] < moving - _TIE, worst[:, 1], np.inf)
+    best = worst.min(axis=1)
+    pick = _rank(worst, risk, sc.cost)
+    i = np.arange(len(rows))
+    if previous is not None:
+        last = previous[rows]
+        at = np.where(last > 1, last, 0)
+        kept = ((last > 1) & (worst[i, at] <= best + COMMIT)
+                & (risk[i, at] <= risk[i, pick] + RISK_COMMIT))
+        pick = np.where(kept, at, pick)
+    usable = np.isfinite(best)
+    out = command.copy()
+    out[rows[usable]] = sc.first[i, pick][usable]
+    handled, stop = none.copy(), none.copy()
+    handled[rows[usable]] = True
+    stop[rows[usable & (pick == 1)]] = True
+    choice = np.full(m, -1)
+    choice[rows[usable]] = pick[usable]
+    return GiveWay(out, handled, stop, none.copy(), choice)
+
+
+def _in_reach(state: FloatArray, rows: np.ndarray,
+              movers: tuple[FloatArray, FloatArray, FloatArray], radius: float,
+              max_speed: FloatArray, span: float,
+              ) -> tuple[np.ndarray, FloatArray, np.ndarray]:
+    """The robots of ``rows`` that some mover can come within reach of over ``span`` seconds,
+    their distances to every mover ``(n, K)`` and which are within that reach."""
+    q, u, rk = movers
+    if not len(rows) or not len(q):
+        return rows[:0], np.empty((0, len(q))), np.empty((0, len(q)), dtype=bool)
+    p = state[rows, :2]
+    reach = radius + rk[None, :] + (max_speed[rows, None] + np.hypot(u[:, 0], u[:, 1])) * span
+    gap = np.hypot(p[:, None, 0] - q[None, :, 0], p[:, None, 1] - q[None, :, 1])
+    within = gap < reach
+    keep = within.any(axis=1)
+    return rows[keep], gap[keep], within[keep]
 
 
 def _rank(worst: FloatArray, total: FloatArray, cost: FloatArray) -> np.ndarray:
@@ -410,6 +508,8 @@ class _Scores(NamedTuple):
     soon: FloatArray  # worst violation up to ``soon`` seconds ahead (m)
     total: FloatArray  # violations summed over the horizon's samples (m)
     stepped: FloatArray  # the state after the first step, (n, C, 5)
+    end: FloatArray  # the state at the horizon's end, (n, C, 5)
+    risk: FloatArray  # expected seconds inside a disc over the samples (with ``error``)
 
 
 def _score(
@@ -418,6 +518,7 @@ def _score(
     max_speed: FloatArray, movers: _Near, dt: float,
     n_later: int, velocities: FloatArray, horizon: float, *, first: FloatArray | None = None,
     mates: bool = True, soon: float = 0.0, after: float = AFTER, aim: FloatArray | None = None,
+    error: Callable[[FloatArray, float], FloatArray] | None = None,
 ) -> _Scores:
     """Score candidates ``ref`` ``(n, C, 2)`` for the robots ``rows`` (states ``state``).
 
@@ -487,6 +588,8 @@ def _score(
     viol = step_viol.copy()
     near_viol = step_viol.copy()
     total = np.maximum(step_viol, 0.0)
+    risk = np.zeros(n * c)
+    pace = np.hypot(u[..., 0], u[..., 1])[:, None]  # (n, 1, k)
     wall_pen = np.zeros(n * c)
     if mates:
         others = np.ones((n, len(positions)), dtype=bool)
@@ -500,6 +603,11 @@ def _score(
         sp = s.reshape(n, c, 1, -1)
         gap = np.hypot(sp[..., 0] - at[..., 0], sp[..., 1] - at[..., 1])
         worst = weight * (rr - gap).max(axis=2).reshape(-1)
+        if error is not None:  # independent movers: the chance that any is this close
+            err = error(pace, t)
+            inside = np.minimum(special.ndtr((rr - gap) / err), 1.0 - 1e-12)
+            deep = expected_depth(rr - gap, err).sum(axis=2) / DEPTH
+            risk += (deep - np.expm1(np.log1p(-inside).sum(axis=2))).reshape(-1) * _SAMPLE
         if edges is not None:
             dw = closest_points_on_segments(s[:, :2], edges)[2].min(axis=1)
             worst = np.maximum(worst, weight * (radius - dw))
@@ -525,5 +633,5 @@ def _score(
     cost = (miss ** 2).sum(-1) + wall_pen
     return _Scores(viol.reshape(n, c), cost.reshape(n, c), ok.reshape(n, c),
                    cmd.reshape(n, c, 2), step_viol.reshape(n, c), near_viol.reshape(n, c),
-                   total.reshape(n, c),
-                   s1.reshape(n, c, -1))
+                   total.reshape(n, c), s1.reshape(n, c, -1), s.reshape(n, c, -1),
+                   risk.reshape(n, c))

@@ -26,17 +26,23 @@ share ``s`` half and half), and the body tracks the safe velocity
 crowd's safety field (:mod:`frontview.sim.foresight`), a robot whose
 commanded step would leave it a value below :data:`LEAD_MARGIN`
 (:data:`IDLE_MARGIN` for a robot without a goal) is commanded towards the
-field's best point within its reach instead: a pocket that closes round it
-seconds later is seen while its gaps are still open. A robot so led keeps to
-its way out until the value where it stands is :data:`EXIT_MARGIN`
-(:data:`RESUME_MARGIN` with a goal); one for which the forecast has no way
-out left is not led (every cell ties there) but left to the avoidance.
-Robots out of reach of every target keep their command bit for bit. A unicycle cannot drive the safe
-velocity at once: as in worlds it picks among its reachable commands over a
-horizon, and leaves a closing pocket of targets while a way out is open
-(:func:`frontview.sim.give_way.give_way`, without walls, and without the
-other robots, which it passes through here; with people alone to give way to, it also
-tries the directions halfway between the fan's, ``refine``). A body that does not move
+field's cell of least risk within its reach instead (a robot with a goal:
+the one nearest where its goal leads, within :data:`GOAL_TIE` of the least):
+a pocket that closes round it seconds later is seen while its gaps are still
+open, and where the forecast has no way out left the risk still tells the
+cells apart (by depth too: a robot that cannot stay out keeps as shallow as it
+can). A robot so led keeps to its way out until the value where it
+stands is :data:`EXIT_MARGIN` (:data:`RESUME_MARGIN` with a goal). A led
+unicycle takes what it can drive of that way
+(:func:`frontview.sim.give_way.lead_out`: its candidates through its own
+dynamics, of least risk on the way and from where they end). Robots out of
+reach of every target keep their command bit for bit. A unicycle cannot
+drive the safe velocity at once: as in worlds it picks among its reachable
+commands over a horizon, and leaves a closing pocket of targets while a way
+out is open (:func:`frontview.sim.give_way.give_way`, without walls, and
+without the other robots, which it passes through here; with people alone to
+give way to, it also tries the directions halfway between the fan's,
+``refine``). A body that does not move
 exactly at its reference and was not handled so has its actual step checked
 against the step-safety half-planes, as in :mod:`frontview.sim.world_mode`;
 when it fails (the body cannot yet turn or speed up to the safe velocity) the
@@ -61,14 +67,15 @@ import numpy as np
 
 from .._validate import FloatArray
 from ..world.avoidance import safe_velocities, step_is_safe
-from .foresight import SafetyField
-from .give_way import ESCAPE, HORIZON, arc_hull, give_way
+from .foresight import TIE, SafetyField
+from .give_way import ESCAPE, HORIZON, arc_hull, give_way, lead_out
 from .team import Team
 
 __all__ = [
     "EXIT_MARGIN",
     "GOAL_MARGIN",
     "GOAL_REACH",
+    "GOAL_TIE",
     "IDLE_MARGIN",
     "LEAD_MARGIN",
     "RESUME_MARGIN",
@@ -98,6 +105,12 @@ RESUME_MARGIN = 0.12
 """Metres: :data:`EXIT_MARGIN` for a robot with a goal (it resumes its task sooner: a
 robot filming stands only ``d_opt - s`` from its target, and waiting for more cost
 nearly a tenth of the mean evaluation on the v3 suite's ``open-crowded``)."""
+
+GOAL_TIE = 0.04
+"""Seconds of risk (:attr:`frontview.sim.foresight.SafetyField.risk`) a robot with a task may
+take more than the least within its reach, for a way out nearer where its task leads:
+without it a filming robot the field leads drives off its view to the crowd's safest cell
+(a tenth of the mean evaluation on the v3 suite's ``open-crowded``)."""
 
 _TWO_PI = 2.0 * math.pi
 _TAU = 1.0
@@ -190,8 +203,8 @@ def open_plane_step(
         free = np.zeros(len(p), dtype=bool) if idle is None else idle
         level = np.where(free, IDLE_MARGIN, LEAD_MARGIN)
         clear = np.where(free, EXIT_MARGIN, RESUME_MARGIN)
-        command, lead = _follow_field(team, view, command, alive, dt, max_speed, field, t,
-                                      level, clear, escaping)
+        command, lead, planar = _follow_field(team, view, command, alive, dt, max_speed,
+                                              field, t, level, clear, escaping)
     gap = np.hypot(p[:, None, 0] - q[None, :, 0], p[:, None, 1] - q[None, :, 1])
     closing = max_speed[:, None] + np.hypot(u[:, 0], u[:, 1])[None, :]
     near = alive & (gap < r + rk[None, :] + closing * max(_TAU, dt)).any(axis=1)
@@ -220,7 +233,16 @@ def open_plane_step(
     # a unicycle cannot drive the safe velocity at once: it picks among its reachable
     # commands over a horizon, as in worlds (give_way; robots pass through each other here)
     halt, handled, stops = ~alive, np.zeros(len(p), dtype=bool), 0
-    for rows_uni, long in ((uni & ~lead, {}), (uni & lead, {"escape": HORIZON, "after": 0.0})):
+    led = uni & lead
+    if field is not None and led.any():  # what the unicycles can drive of the field's way
+        way = lead_out(view, command, planar, np.flatnonzero(led), team.limits, r, p,
+                       max_speed, (q, u, rk), dt, field, t, previous=previous)
+        command, handled, halt = way.command, way.handled, halt | way.stop
+        stops += int(way.stop.sum())
+        if memory is not None:
+            memory[led] = way.choice[led]
+    for rows_uni, long in ((uni & ~lead, {}), (led & ~handled, {"escape": HORIZON,
+                                                                 "after": 0.0})):
         if not rows_uni.any():
             continue
         # robots the field leads look only as far as a collision (the field looked on)
@@ -261,11 +283,12 @@ def open_plane_step(
 
 def _follow_field(team: Team, view: FloatArray, command: FloatArray, alive: np.ndarray,
                   dt: float, max_speed: FloatArray, field: SafetyField, t: float,
-                  level: FloatArray, clear: FloatArray,
-                  escaping: np.ndarray | None = None) -> tuple[FloatArray, np.ndarray]:
+                  level: FloatArray, clear: FloatArray, escaping: np.ndarray | None = None,
+                  ) -> tuple[FloatArray, np.ndarray, FloatArray]:
     """Commands of the robots whose step would leave them a field value below ``level``
     (or that are ``escaping`` and stand below ``clear``) replaced by the way to the field's
-    best cell within reach, where that does better; and which robots it leads.
+    cell of least risk within reach, where that is less than the commanded step's; which
+    robots it leads; and their planar velocities ``(M, 2)`` (zero for the others).
     ``escaping`` is updated in place."""
     stepped, _, _ = team.step(view, command, dt, ~alive)
     value = field.at(stepped[:, :2], t + dt)
@@ -273,23 +296,25 @@ def _follow_field(team: Team, view: FloatArray, command: FloatArray, alive: np.n
     if escaping is not None:
         escaping &= alive & (field.at(view[:, :2], t) < clear)
         lead |= escaping
+    planar = np.zeros((len(view), 2))
     if not lead.any():
-        return command, lead
+        return command, lead, planar
     rows = np.flatnonzero(lead)
     p = view[rows, :2]
     ahead = field.arrival(t) - t
-    # ahead of the robot as far as it reaches: it keeps to the way out it took
+    # a robot without a task prefers the cell ahead of it as far as it reaches (it keeps to
+    # the way out it took); one with a task the cell its task's step leads to, at a little
+    # more risk (GOAL_TIE): it films on while it can
+    free = level[rows] > LEAD_MARGIN
     heading = view[rows, 2]
-    way, best = field.escape(p, t, prefer=p + field.speed * ahead * np.column_stack(
-        [np.cos(heading), np.sin(heading)]))
-    # only where the way out ranks above the commanded step, and where there is one: with no
-    # way out every cell ties at the same worst margin, and the field would hold the robot
-    # where it stands (the avoidance below moves it)
-    better = (best > field.at(stepped[rows, :2], t + dt, ranked=True)) & (best >= 0.0)
+    aim = np.where(free[:, None], p + field.speed * ahead * np.column_stack(
+        [np.cos(heading), np.sin(heading)]), stepped[rows, :2])
+    way, risk = field.escape(p, t, prefer=aim, tie=np.where(free, TIE, GOAL_TIE))
+    better = risk < field.risk_at(stepped[rows, :2], t + dt)
     rows, p, way = rows[better], p[better], way[better]
     lead = np.zeros_like(lead)
     if not len(rows):
-        return command, lead
+        return command, lead, planar
     lead[rows] = True
     if escaping is not None:
         escaping[rows] = True
@@ -297,11 +322,10 @@ def _follow_field(team: Team, view: FloatArray, command: FloatArray, alive: np.n
     vel = (way - p) / max(ahead, dt)
     speed = np.hypot(vel[:, 0], vel[:, 1])
     vel *= np.minimum(1.0, max_speed[rows] / np.maximum(speed, 1e-12))[:, None]
-    planar = np.zeros((len(view), 2))
     planar[rows] = vel
     out = command.copy()
     out[rows] = team.to_velocity(view, planar, dt)[rows]
-    return out, lead
+    return out, lead, planar
 
 
 def _margin(points: FloatArray, centres: FloatArray, space: float) -> FloatArray:

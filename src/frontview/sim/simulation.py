@@ -190,8 +190,8 @@ class Simulation:
         With personal space in the open plane: seconds over which the team
         forecasts the believed targets and keeps robots out of pockets that
         close (:mod:`frontview.sim.foresight`; default 0, off;
-        :data:`~frontview.sim.foresight.HORIZON` is 12 s). Off by default: on
-        the v3 suite's ``open-crowded`` it did not keep the clearance either.
+        :data:`~frontview.sim.foresight.HORIZON`, 12 s, is the look measured on
+        the v3 suite's ``open-crowded``, where it did not keep the clearance either).
 
     Examples
     --------
@@ -724,7 +724,9 @@ class Simulation:
         goals = clear_goals(goals, believed, observer, self.spec, self._keep,
                             world=self.world, clearance=clearance, velocities=velocities,
                             lookahead=LOOKAHEAD)
-        if self._field is not None:  # a goal where the crowd is closing moves out of it
+        # a goal where the crowd is closing moves out of it; with no safe place near, its
+        # robot is released (the goal would draw it into the pocket)
+        if self._field is not None:
             goals = self._field.nearest(goals, float(self._times[self._i]), GOAL_MARGIN,
                                         GOAL_REACH)
         return goals
