@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from frontview.cli import main
@@ -70,6 +71,18 @@ def test_the_suite_report_gives_the_least_distance_over_the_seeds(tmp_path):
     text = (out / "suite.md").read_text()
     assert f"| {float(rows[0]['min_target_distance']):.3f} |" in text
     assert "robots inside the clearance" in text
+    # every run's own row: the table's least is the least of its seeds' rows, its mean the
+    # mean of theirs
+    runs = list(csv.DictReader((out / "runs.csv").open()))
+    assert [(r["policy"], int(r["seed"])) for r in runs] == [
+        ("paper", 0), ("paper", 1), ("nearest", 0), ("nearest", 1)]
+    for row in rows:
+        mine = [r for r in runs if r["policy"] == row["policy"]]
+        assert min(float(r["min_target_distance"]) for r in mine) == pytest.approx(
+            float(row["min_target_distance"]), rel=1e-12)
+        assert np.mean([float(r["mean_evaluation"]) for r in mine]) == pytest.approx(
+            float(row["mean_evaluation_mean"]), rel=1e-12)
+        assert all(float(r["breach_seconds"]) == 0.0 for r in mine)
 
 
 def test_compare_needs_a_scenario_or_a_suite(capsys):

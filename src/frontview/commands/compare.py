@@ -19,8 +19,10 @@ With ``--suite NAME`` (instead of SCENARIO) every member of the versioned
 benchmark suite (:data:`frontview.experiments.suite.SUITES`) is run with its
 own seed count (``--seeds`` overrides it only when given; ``--members``
 picks members) and ``suite.md`` (per member: a table with intervals, the
-paired differences against the first policy, the Pareto flags) and
-``suite.csv`` are written into ``--out`` (default ``out/suite-<NAME>/``).
+paired differences against the first policy, the Pareto flags),
+``suite.csv`` (the tables' numbers) and ``runs.csv`` (every run's own metrics:
+member, policy, seed) are written into ``--out`` (default
+``out/suite-<NAME>/``).
 """
 
 from __future__ import annotations
@@ -94,7 +96,7 @@ def add_parser(subparsers: Any) -> None:
                              "(or give --suite)")
     parser.add_argument("--suite", default=None, metavar="NAME",
                         help="run a versioned benchmark suite of generated scenarios instead "
-                             "(e.g. v1); writes suite.md and suite.csv")
+                             "(e.g. v1); writes suite.md, suite.csv and runs.csv")
     parser.add_argument("--members", default=None, metavar="A,B",
                         help="with --suite: only these members (comma-separated)")
     parser.add_argument("--policies", required=True, metavar="A,B,C",
@@ -209,6 +211,7 @@ def _run_suite(args: argparse.Namespace, policies: list[str]) -> int:
     with staged_outputs(out, given=args.out is not None) as staging:
         write_text(staging / "suite.md", text)
         report.write_csv(staging / "suite.csv")
+        report.write_runs_csv(staging / "runs.csv")
         names = sorted(p.name for p in staging.iterdir())
     print(text)
     for fname in names:

@@ -28,7 +28,8 @@ personal space) as ``mean [95% interval]``, the least
 robot-target distance over all seeds (:data:`CLOSEST`), paired
 differences against the first policy, and a Pareto view (policies that no
 other policy beats on mean evaluation and on cameras used, or on mean
-evaluation and on energy).
+evaluation and on energy); :meth:`SuiteReport.run_rows` gives every run's own
+metrics (which seed came inside the clearance, and for how long).
 """
 
 from __future__ import annotations
@@ -48,8 +49,8 @@ from .compare import Comparison, compare_policies
 from .generator import GeneratorConfig
 from .tables import markdown_table, write_table
 
-__all__ = ["CLOSEST", "SUITES", "SUITE_METRICS", "SuiteMember", "SuiteReport", "pareto_front",
-           "run_suite", "suite_names"]
+__all__ = ["CLOSEST", "RUN_METRICS", "SUITES", "SUITE_METRICS", "SuiteMember", "SuiteReport",
+           "pareto_front", "run_suite", "suite_names"]
 
 
 @dataclass(frozen=True)
@@ -120,6 +121,8 @@ SUITE_METRICS = (
 """The columns of the suite report: metric, title, digits."""
 
 CLOSEST = ("min_target_distance", "closest to a target (m)", 3)
+RUN_METRICS = (*(m for m, _, _ in SUITE_METRICS), "breach_seconds", "min_target_distance")
+"""The metrics of each run in :meth:`SuiteReport.run_rows` (``runs.csv``)."""
 """The last column: the least robot-target distance over every seed (not a mean: the
 personal-space guarantee is about every run)."""
 
@@ -271,6 +274,26 @@ class SuiteReport:
     def write_csv(self, path: str | os.PathLike[str]) -> Path:
         """Write :meth:`rows` as CSV, atomically."""
         return write_table(self.rows(), self.columns(), path)
+
+    def run_rows(self) -> list[dict[str, Any]]:
+        """One row per (member, policy, seed): each run's own metrics (:data:`RUN_METRICS`),
+        where the tables give only means and the least over the seeds (which seed came
+        inside the clearance, and how long)."""
+        out = []
+        for member, cmp in zip(self.members, self.comparisons, strict=True):
+            for policy, label in zip(cmp.policies, cmp.labels, strict=True):
+                values = {m: cmp.values(policy, m) for m in RUN_METRICS}
+                for i, seed in enumerate(cmp.seeds):
+                    row: dict[str, Any] = {"suite": self.suite, "member": member.name,
+                                           "policy": policy, "label": label, "seed": seed}
+                    row.update({m: float(v[i]) for m, v in values.items()})
+                    out.append(row)
+        return out
+
+    def write_runs_csv(self, path: str | os.PathLike[str]) -> Path:
+        """Write :meth:`run_rows` as CSV, atomically."""
+        return write_table(self.run_rows(), ("suite", "member", "policy", "label", "seed",
+                                             *RUN_METRICS), path)
 
 
 def _least(cmp: Comparison, policy: str) -> float:
