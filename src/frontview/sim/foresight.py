@@ -64,7 +64,8 @@ from ..errors import ParameterError
 from ..world._geometry import point_segment_distance
 
 __all__ = ["AFTER", "BLUR", "CAP", "CELL", "DEPTH", "ERROR_CAP", "HORIZON", "LAYER", "SPREAD",
-           "TIE", "SafetyField", "expected_depth", "forecast_error", "safety_field"]
+           "TIE", "SafetyField", "breach_terms", "expected_depth", "forecast_error",
+           "safety_field"]
 
 HORIZON = 12.0
 """Seconds the field looks ahead."""
@@ -77,11 +78,13 @@ AFTER = 8.0
 on: without it a pocket that closes just after the horizon looks as good as open ground,
 and a robot stays in it until its exits have shut."""
 CAP = 0.5
+"""Margins beyond this (m) count as this: far from every target nothing differs."""
 DEPTH = 0.1
 """Metres: the risk counts each second inside a clearance as one, plus one for every this
 much of expected depth (a robot that cannot stay out stays as shallow as it can)."""
 _ROOT_TWO_PI = math.sqrt(2.0 * math.pi)
-"""Margins beyond this (m) count as this: far from every target nothing differs."""
+_SURE = 1.0 - 1e-12
+"""The largest chance of being inside that is logged (log(1 - 1) would be -inf)."""
 TIE = 0.004
 """Seconds of risk: cells this close to the least are equally good ways out."""
 SPREAD = 0.3
@@ -329,7 +332,12 @@ def safety_field(
     both = np.concatenate([ahead.reshape(-1, 2), beyond])
     lo, hi = both.min(axis=0) - pad, both.max(axis=0) + pad
     nx, ny = (np.ceil((hi - lo) / cell).astype(int) + 1)
+    error = forecast_error(np.hypot(u[:, 0], u[:, 1])[None], times[:, None], spread=spread,
+                           blur=blur, cap=error_cap)  # (L + 1, K)
     margin = np.full((n_layers + 1, ny, nx), cap)
+    # the risk's cost c_l = P_l + D_l / DEPTH: the targets independent, the chance that none is
+    # inside is the product of each's chance of staying out
+    log_out, depth = np.zeros_like(margin), np.zeros_like(margin)
     k = math.ceil(pad / cell)
     # a slice per layer and target: patches overlap, and fancy-indexed scatters over all
     # layers at once measured 3x slower than these views
@@ -341,15 +349,19 @@ def safety_field(
             gy = lo[1] + np.arange(j0, j1) * cell
             d = np.hypot(gx[None, :] - ahead[l, c, 0], gy[:, None] - ahead[l, c, 1]) - rho[c]
             np.minimum(margin[l, j0:j1, i0:i1], d, out=margin[l, j0:j1, i0:i1])
-    if after > 0.0:  # the last layer: standing on while the targets walk on
+            # the risk looks out to three errors beyond the clearance (within the patch)
+            kr = math.ceil((rho[c] + 3.0 * error[l, c]) / cell)
+            a0, a1 = max(i - kr, 0), min(i + kr + 1, nx)
+            b0, b1 = max(j - kr, 0), min(j + kr + 1, ny)
+            out, deep = breach_terms(-d[b0 - j0:b1 - j0, a0 - i0:a1 - i0], error[l, c])
+            log_out[l, b0:b1, a0:a1] += out
+            depth[l, b0:b1, a0:a1] += deep
+    risk = layer * (np.asarray(-np.expm1(log_out)) + depth / DEPTH)
+    if after > 0.0:  # the last layer: standing on while the targets walk on, and if caught,
+        # inside for the rest of it
         _walk_on(margin[-1], lo, cell, ahead[-1], u * after, rho, pad)
-    tau = times[:, None]
-    error = forecast_error(np.hypot(u[:, 0], u[:, 1])[None], tau, spread=spread, blur=blur,
-                           cap=error_cap)  # (L + 1, K)
-    risk = layer * _cost(ahead, error, rho, lo, cell, (ny, nx))
-    if after > 0.0:  # standing on, caught: inside for the rest of it
-        risk[-1] += after * (special.ndtr(-margin[-1] / error[-1].max())
-                             + expected_depth(-margin[-1], error[-1].max()) / DEPTH)
+        chance, deep = _chance_and_depth(-margin[-1], error[-1].max())
+        risk[-1] += after * (chance + deep / DEPTH)
     r = speed * layer / cell
     kk = int(r)
     dy, dx = np.mgrid[-kk:kk + 1, -kk:kk + 1]
@@ -360,30 +372,6 @@ def safety_field(
         np.minimum(value[l], reach, out=value[l])
         risk[l] += ndimage.grey_erosion(risk[l + 1], footprint=foot, mode="constant", cval=0.0)
     return SafetyField(float(t0), layer, lo.copy(), cell, float(speed), value, cap, risk)
-
-
-def _cost(ahead: FloatArray, error: FloatArray, rho: FloatArray, lo: FloatArray, cell: float,
-          shape: tuple[int, int]) -> FloatArray:
-    """``c_l = P_l + D_l / DEPTH`` ``(L + 1, ny, nx)``: the chance that some target, normal
-    about ``ahead`` ``(L + 1, K, 2)`` with standard error ``error`` ``(L + 1, K)``, is
-    within its clearance ``rho`` of each cell (targets taken as independent), plus the
-    expected depth there in :data:`DEPTH` (each target out to three errors beyond its
-    clearance)."""
-    ny, nx = shape
-    log_free = np.zeros((len(ahead), ny, nx))
-    depth = np.zeros((len(ahead), ny, nx))
-    for l in range(len(ahead)):
-        centre = np.rint((ahead[l] - lo) / cell).astype(np.int64)
-        for c, (i, j) in enumerate(centre):
-            k = math.ceil((rho[c] + 3.0 * error[l, c]) / cell)
-            i0, i1, j0, j1 = max(i - k, 0), min(i + k + 1, nx), max(j - k, 0), min(j + k + 1, ny)
-            gx = lo[0] + np.arange(i0, i1) * cell
-            gy = lo[1] + np.arange(j0, j1) * cell
-            d = np.hypot(gx[None, :] - ahead[l, c, 0], gy[:, None] - ahead[l, c, 1]) - rho[c]
-            inside = np.minimum(special.ndtr(-d / error[l, c]), 1.0 - 1e-12)
-            log_free[l, j0:j1, i0:i1] += np.log1p(-inside)
-            depth[l, j0:j1, i0:i1] += expected_depth(-d, error[l, c])
-    return np.asarray(-np.expm1(log_free)) + depth / DEPTH
 
 
 def expected_depth(depth: FloatArray | float, sigma: FloatArray | float) -> FloatArray:
@@ -399,9 +387,25 @@ def expected_depth(depth: FloatArray | float, sigma: FloatArray | float) -> Floa
     >>> expected_depth(np.array([0.0, 0.3, -0.3]), 0.05).round(5)
     array([0.01995, 0.3    , 0.     ])
     """
+    return _chance_and_depth(depth, sigma)[1]
+
+
+def breach_terms(depth: FloatArray | float, sigma: FloatArray | float,
+                 ) -> tuple[FloatArray, FloatArray]:
+    """One target's terms of the risk's cost at points the forecast puts ``depth`` inside
+    its clearance (error ``sigma``): the log of the chance of being outside (what sums over
+    independent targets) and :func:`expected_depth` (summed as it is); broadcasts."""
+    chance, deep = _chance_and_depth(depth, sigma)
+    return np.log1p(-np.minimum(chance, _SURE)), deep
+
+
+def _chance_and_depth(depth: FloatArray | float, sigma: FloatArray | float,
+                      ) -> tuple[FloatArray, FloatArray]:
+    """The chance of being inside and :func:`expected_depth`, from one ``z``."""
     depth, sigma = np.asarray(depth, dtype=float), np.asarray(sigma, dtype=float)
     z = depth / sigma
-    return np.asarray(depth * special.ndtr(z) + sigma * np.exp(-0.5 * z * z) / _ROOT_TWO_PI)
+    chance = special.ndtr(z)
+    return chance, np.asarray(depth * chance + sigma * np.exp(-0.5 * z * z) / _ROOT_TWO_PI)
 
 
 def _walk_on(margin: FloatArray, lo: FloatArray, cell: float, start: FloatArray,

@@ -40,20 +40,16 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from typing import TYPE_CHECKING, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
-from scipy import special
 
 from .._validate import FloatArray
 from ..bodies.unicycle import HEADING_GAIN, track_velocity
 from ..dynamics.unicycle import UnicycleLimits, modulo, unicycle_step
 from ..world._geometry import closest_points_on_segments
 from ..world.region import Region
-from .foresight import DEPTH, expected_depth, forecast_error
-
-if TYPE_CHECKING:
-    from .foresight import SafetyField
+from .foresight import DEPTH, SafetyField, breach_terms, forecast_error
 
 __all__ = ["AFTER", "BRAKE", "COMMIT", "ESCAPE", "HORIZON", "RISK_COMMIT", "SLACK", "WALL_MARGIN",
            "GiveWay", "arc_hull", "give_way", "lead_out"]
@@ -230,10 +226,7 @@ def give_way(
                 positions, max_speed, near, dt, n_later, reference, long, mates=mates,
                 after=after)
     viol, cost, ok, first = sc.viol, sc.cost, sc.ok, sc.first
-    worst = np.where(ok, np.maximum(viol, 0.0), np.inf)
-    # an emergency stop only when it does strictly better than every way of driving on
-    moving = np.delete(worst, 1, axis=1).min(axis=1)
-    worst[:, 1] = np.where(worst[:, 1] < moving - _TIE, worst[:, 1], np.inf)
+    worst = _stop_last(np.where(ok, np.maximum(viol, 0.0), np.inf))
     best = worst.min(axis=1, keepdims=True)
     # least worst violation first; among (near) equals, the least violation summed over
     # the horizon (inside a disc already, the worst is the present one whatever the
@@ -319,10 +312,7 @@ def lead_out(
     n, c = sc.viol.shape
     ends = field.risk_at(sc.end[..., :2].reshape(-1, 2), t + dt + n_later * _SAMPLE)
     risk = sc.risk + ends.reshape(n, c)
-    worst = np.where(sc.ok, np.maximum(sc.soon, 0.0), np.inf)
-    # an emergency stop only when it does strictly better than every way of driving on
-    moving = np.delete(worst, 1, axis=1).min(axis=1)
-    worst[:, 1] = np.where(worst[:, 1] < moving - _TIE, worst[:, 1], np.inf)
+    worst = _stop_last(np.where(sc.ok, np.maximum(sc.soon, 0.0), np.inf))
     best = worst.min(axis=1)
     pick = _rank(worst, risk, sc.cost)
     i = np.arange(len(rows))
@@ -358,6 +348,14 @@ def _in_reach(state: FloatArray, rows: np.ndarray,
     within = gap < reach
     keep = within.any(axis=1)
     return rows[keep], gap[keep], within[keep]
+
+
+def _stop_last(worst: FloatArray) -> FloatArray:
+    """``worst`` ``(n, C)`` (column 1: the emergency stop) with the stop ruled out (inf)
+    unless it does strictly better than every way of driving on, in place."""
+    moving = np.delete(worst, 1, axis=1).min(axis=1)
+    worst[:, 1] = np.where(worst[:, 1] < moving - _TIE, worst[:, 1], np.inf)
+    return worst
 
 
 def _rank(worst: FloatArray, total: FloatArray, cost: FloatArray) -> np.ndarray:
@@ -589,7 +587,7 @@ def _score(
     near_viol = step_viol.copy()
     total = np.maximum(step_viol, 0.0)
     risk = np.zeros(n * c)
-    pace = np.hypot(u[..., 0], u[..., 1])[:, None]  # (n, 1, k)
+    pace = None if error is None else np.hypot(u[..., 0], u[..., 1])[:, None]  # (n, 1, k)
     wall_pen = np.zeros(n * c)
     if mates:
         others = np.ones((n, len(positions)), dtype=bool)
@@ -603,11 +601,9 @@ def _score(
         sp = s.reshape(n, c, 1, -1)
         gap = np.hypot(sp[..., 0] - at[..., 0], sp[..., 1] - at[..., 1])
         worst = weight * (rr - gap).max(axis=2).reshape(-1)
-        if error is not None:  # independent movers: the chance that any is this close
-            err = error(pace, t)
-            inside = np.minimum(special.ndtr((rr - gap) / err), 1.0 - 1e-12)
-            deep = expected_depth(rr - gap, err).sum(axis=2) / DEPTH
-            risk += (deep - np.expm1(np.log1p(-inside).sum(axis=2))).reshape(-1) * _SAMPLE
+        if pace is not None and error is not None:  # the field's cost (independent movers)
+            out, deep = breach_terms(rr - gap, error(pace, t))
+            risk += (deep.sum(axis=2) / DEPTH - np.expm1(out.sum(axis=2))).reshape(-1) * _SAMPLE
         if edges is not None:
             dw = closest_points_on_segments(s[:, :2], edges)[2].min(axis=1)
             worst = np.maximum(worst, weight * (radius - dw))

@@ -201,10 +201,8 @@ def open_plane_step(
     lead = np.zeros(len(p), dtype=bool)
     if field is not None:
         free = np.zeros(len(p), dtype=bool) if idle is None else idle
-        level = np.where(free, IDLE_MARGIN, LEAD_MARGIN)
-        clear = np.where(free, EXIT_MARGIN, RESUME_MARGIN)
         command, lead, planar = _follow_field(team, view, command, alive, dt, max_speed,
-                                              field, t, level, clear, escaping)
+                                              field, t, free, escaping)
     gap = np.hypot(p[:, None, 0] - q[None, :, 0], p[:, None, 1] - q[None, :, 1])
     closing = max_speed[:, None] + np.hypot(u[:, 0], u[:, 1])[None, :]
     near = alive & (gap < r + rk[None, :] + closing * max(_TAU, dt)).any(axis=1)
@@ -283,14 +281,17 @@ def open_plane_step(
 
 def _follow_field(team: Team, view: FloatArray, command: FloatArray, alive: np.ndarray,
                   dt: float, max_speed: FloatArray, field: SafetyField, t: float,
-                  level: FloatArray, clear: FloatArray, escaping: np.ndarray | None = None,
+                  free: np.ndarray, escaping: np.ndarray | None = None,
                   ) -> tuple[FloatArray, np.ndarray, FloatArray]:
-    """Commands of the robots whose step would leave them a field value below ``level``
-    (or that are ``escaping`` and stand below ``clear``) replaced by the way to the field's
-    cell of least risk within reach, where that is less than the commanded step's; which
-    robots it leads; and their planar velocities ``(M, 2)`` (zero for the others).
-    ``escaping`` is updated in place."""
+    """Commands of the robots whose step would leave them a field value below
+    :data:`LEAD_MARGIN` (:data:`IDLE_MARGIN` for the ``free`` ones, without a goal), or
+    that are ``escaping`` and stand below :data:`RESUME_MARGIN` (:data:`EXIT_MARGIN`),
+    replaced by the way to the field's cell of least risk within reach, where that is less
+    than the commanded step's; which robots it leads; and their planar velocities ``(M, 2)``
+    (zero for the others). ``escaping`` is updated in place."""
     stepped, _, _ = team.step(view, command, dt, ~alive)
+    level = np.where(free, IDLE_MARGIN, LEAD_MARGIN)
+    clear = np.where(free, EXIT_MARGIN, RESUME_MARGIN)
     value = field.at(stepped[:, :2], t + dt)
     lead = alive & (value < level)
     if escaping is not None:
@@ -305,11 +306,10 @@ def _follow_field(team: Team, view: FloatArray, command: FloatArray, alive: np.n
     # a robot without a task prefers the cell ahead of it as far as it reaches (it keeps to
     # the way out it took); one with a task the cell its task's step leads to, at a little
     # more risk (GOAL_TIE): it films on while it can
-    free = level[rows] > LEAD_MARGIN
     heading = view[rows, 2]
-    aim = np.where(free[:, None], p + field.speed * ahead * np.column_stack(
+    aim = np.where(free[rows, None], p + field.speed * ahead * np.column_stack(
         [np.cos(heading), np.sin(heading)]), stepped[rows, :2])
-    way, risk = field.escape(p, t, prefer=aim, tie=np.where(free, TIE, GOAL_TIE))
+    way, risk = field.escape(p, t, prefer=aim, tie=np.where(free[rows], TIE, GOAL_TIE))
     better = risk < field.risk_at(stepped[rows, :2], t + dt)
     rows, p, way = rows[better], p[better], way[better]
     lead = np.zeros_like(lead)
